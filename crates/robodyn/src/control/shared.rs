@@ -6,9 +6,10 @@
 //! (b0 = C qd + g = RNEA(q, qd, 0), Table 5.1) per stage serve both sides: the controller takes
 //! tau_c = M a + b0 (+ its friction) instead of its own RNEA, and the plant solves
 //! M qdd = tau_p - b0 (- its friction) by Cholesky: the chain forward dynamics of
-//! `dynamics/kernels/fd.rs`, whose two terms (`chain_terms`) are computed here once for both.
-use crate::dynamics::kernels::fd::chain_terms;
-use crate::math::linalg::{cholesky, cholesky_solve};
+//! `dynamics/kernels/fd.rs`, whose two terms (`chain_terms`) are computed here once for both and
+//! whose fixed-size Cholesky solve (`spd_solve`) the plant uses. Both run with n fixed at compile
+//! time for n <= 8 (`by_dim!`).
+use crate::dynamics::kernels::fd::{by_dim, chain_terms, spd_solve};
 use crate::model::rz_chain::RzChain;
 use crate::model::data::Data;
 use crate::model::Model;
@@ -20,8 +21,6 @@ use crate::dynamics::options::{friction, DynOptions};
 pub struct SharedTerms {
     pub m: Vec<f64>,
     pub b0: Vec<f64>,
-    /// the plant's right-hand side tau_p - b0 - friction, then qdd
-    rhs: Vec<f64>,
     /// gravity, armature of both sides; no friction (added per side)
     opts: DynOptions,
 }
@@ -38,7 +37,7 @@ impl SharedTerms {
         let (cm, co) = ctrl?;
         let fits = plant.rz_chain().is_some() && co.gravity == plant_opts.gravity && co.armature == plant_opts.armature && same_model(cm, plant);
         let n = plant.nv();
-        fits.then(|| SharedTerms { m: vec![0.0; n * n], b0: vec![0.0; n], rhs: vec![0.0; n], opts: DynOptions { gravity: plant_opts.gravity, friction: false, armature: plant_opts.armature } })
+        fits.then(|| SharedTerms { m: vec![0.0; n * n], b0: vec![0.0; n], opts: DynOptions { gravity: plant_opts.gravity, friction: false, armature: plant_opts.armature } })
     }
 
     /// M(q) and b0(q, qd) of the plant's model
@@ -53,14 +52,9 @@ impl SharedTerms {
         let n = self.b0.len();
         for i in 0..n {
             let f = if friction_on { friction(&model.joints[i], qd[i]) } else { 0.0 };
-            self.rhs[i] = tau_p[i] - self.b0[i] - f;
+            qdd[i] = tau_p[i] - self.b0[i] - f;
         }
-        if cholesky(&mut self.m, n).is_err() {
-            return false;
-        }
-        cholesky_solve(&self.m, n, &mut self.rhs);
-        qdd[..n].copy_from_slice(&self.rhs);
-        true
+        solve(&mut self.m, n, qdd)
     }
 }
 
@@ -81,10 +75,21 @@ pub fn law_torque(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &
 #[allow(clippy::too_many_arguments)]
 fn terms_k<const W: usize, const F: bool>(model: &Model, chain: &RzChain, sin: &mut [f64], cos: &mut [f64], q: &[f64], qd: &[f64], opts: &DynOptions, m: &mut [f64], b0: &mut [f64]) {
     chain.fill_sin_cos::<F>(&q[..model.nv()], sin, cos);
-    chain_terms::<F>(model, chain, sin, cos, qd, opts, b0, m);
+    by_dim!(model.nv(), chain_terms::<F>(model, chain, sin, cos, qd, opts, b0, m))
+}
+
+/// M x = r in place by Cholesky (W unused)
+#[inline(always)]
+fn solve_k<const W: usize, const F: bool>(m: &mut [f64], n: usize, r: &mut [f64]) -> bool {
+    by_dim!(n, spd_solve::<F>(m, n, r))
 }
 
 crate::simd::dispatch! {
     /// `terms_k` compiled for the CPU
     fn terms(model: &Model, chain: &RzChain, sin: &mut [f64], cos: &mut [f64], q: &[f64], qd: &[f64], opts: &DynOptions, m: &mut [f64], b0: &mut [f64]) = terms_k
+}
+
+crate::simd::dispatch! {
+    /// `solve_k` compiled for the CPU
+    fn solve(m: &mut [f64], n: usize, r: &mut [f64]) -> bool = solve_k
 }

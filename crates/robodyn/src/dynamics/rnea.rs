@@ -135,7 +135,7 @@ fn rnea_chain<const F: bool, const VEL: bool, const ACC: bool>(model: &Model, da
     }
     let d = &*data;
     if let Some(chain) = &model.derived.rz {
-        crate::dynamics::kernels::rnea::rnea_single::<F, VEL, ACC>(model, chain, &d.scratch.sin_q, &d.scratch.cos_q, qd, qdd, opts, tau);
+        crate::dynamics::kernels::rnea::rnea_single::<F, VEL, ACC>(model, &chain.links, &d.scratch.sin_q, &d.scratch.cos_q, qd, qdd, opts, tau);
     }
     true
 }

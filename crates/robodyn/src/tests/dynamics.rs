@@ -451,7 +451,7 @@ fn dh_chain_fallback_builds_equal_general_algorithms() {
         let (mut sin, mut cos) = (vec![0.0; 8], vec![0.0; 8]);
         crate::math::fill_sin_cos_f::<false>(&q, &mut sin, &mut cos);
         let (mut t1, mut t2) = (vec![0.0; n], vec![0.0; n]);
-        crate::dynamics::kernels::rnea::rnea_single::<false, true, true>(&model, &chain, &sin, &cos, &qd, &qdd, &opts, &mut t1);
+        crate::dynamics::kernels::rnea::rnea_single::<false, true, true>(&model, &chain.links, &sin, &cos, &qd, &qdd, &opts, &mut t1);
         inverse_dynamics(&slow_model, &mut slow, &q, &qd, &qdd, &opts, None, &mut t2);
         for i in 0..n {
             assert!(close(t1[i], t2[i], 1e-11), "rnea {i}: {} vs {}", t1[i], t2[i]);
@@ -478,6 +478,46 @@ fn dh_chain_fallback_builds_equal_general_algorithms() {
             for i in 0..n {
                 assert!(close(out[r * n + i], t[i], 1e-11), "rows {rows}: row {r} joint {i}");
             }
+        }
+    }
+}
+
+/// the fixed-size chain forward dynamics (n = N at compile time, n <= 8) gives the bits of the
+/// any-n build, and its Cholesky solve agrees with `math::linalg`'s to 1e-12
+#[test]
+fn fixed_size_chain_fd_is_bit_equal_to_any_n() {
+    use crate::dynamics::kernels::fd::{forward_n, forward_single, spd_solve};
+    for pattern in ["R", "RR", "RRR", "RRRRRR", "RRRRRRR", "RRRRRRRR", "RRRRRRRRRR"] {
+        let mut rng = Rng::new(pattern.len() as u64);
+        let mut links = crate::tests::kinematics::random_links(&mut rng, pattern);
+        for (k, l) in links.iter_mut().enumerate() {
+            l.offset = 0.0;
+            l.theta = 0.0;
+            l.alpha = [0.0, std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, l.alpha][k % 4];
+        }
+        let model = with_dynamics(crate::model::dh::model_from_dh("chain", &links, Convention::Standard, Se3::identity(), Se3::identity()).unwrap(), 3);
+        let (n, chain) = (model.nv(), model.rz_chain().expect("a revolute-z chain"));
+        let opts = DynOptions::new(&model);
+        for _ in 0..4 {
+            let (q, qd, tau) = (rvec(&mut rng, n, 3.0), rvec(&mut rng, n, 2.0), rvec(&mut rng, n, 5.0));
+            let (mut sin, mut cos) = (vec![0.0; n + 4], vec![0.0; n + 4]);
+            crate::math::fill_sin_cos_f::<false>(&q, &mut sin, &mut cos);
+            let (mut m1, mut m0) = (vec![0.0; n * n], vec![0.0; n * n]);
+            let (mut a1, mut a0) = (vec![0.0; n], vec![0.0; n]);
+            assert!(forward_single::<false>(&model, chain, &sin, &cos, &qd, &tau, &opts, &mut m1, &mut a1));
+            assert!(forward_n::<0, false>(&model, chain, &sin, &cos, &qd, &tau, &opts, &mut m0, &mut a0));
+            assert!(a1.iter().zip(&a0).all(|(x, y)| x.to_bits() == y.to_bits()), "{pattern}: {a1:?} vs {a0:?}");
+            // the solve alone against math::linalg's Cholesky on M(q)
+            let mut m = vec![0.0; n * n];
+            let mut d = Data::new(&model);
+            mass_matrix(&model, &mut d, &q, true);
+            m.copy_from_slice(d.mass.as_slice());
+            let (mut l, mut x) = (m.clone(), tau.clone());
+            crate::math::linalg::cholesky(&mut l, n).unwrap();
+            crate::math::linalg::cholesky_solve(&l, n, &mut x);
+            let mut y = tau.clone();
+            assert!(spd_solve::<0, true>(&mut m, n, &mut y));
+            assert!(x.iter().zip(&y).all(|(a, b)| close(*a, *b, 1e-12)), "{pattern}: {x:?} vs {y:?}");
         }
     }
 }

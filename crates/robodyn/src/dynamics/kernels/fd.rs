@@ -7,17 +7,97 @@ use crate::model::Model;
 use crate::simd::fnm;
 use crate::spatial::DynOptions;
 
+/// the dimension of a kernel: N when the caller fixed it at compile time (N > 0: loops of known
+/// length, unrolled, copies inlined), n otherwise
+#[inline(always)]
+pub(crate) const fn dim<const N: usize>(n: usize) -> usize {
+    if N > 0 { N } else { n }
+}
+
+/// `f::<N, ..>(args)` with N = n for n in 1..=8 (the fixed-size kernels) and N = 0 (any n)
+/// otherwise
+#[macro_export]
+#[doc(hidden)]
+macro_rules! by_dim {
+    ($n:expr, $f:ident :: <$($g:tt),*> ($($a:expr),* $(,)?)) => {
+        match $n {
+            1 => $f::<1, $($g),*>($($a),*),
+            2 => $f::<2, $($g),*>($($a),*),
+            3 => $f::<3, $($g),*>($($a),*),
+            4 => $f::<4, $($g),*>($($a),*),
+            5 => $f::<5, $($g),*>($($a),*),
+            6 => $f::<6, $($g),*>($($a),*),
+            7 => $f::<7, $($g),*>($($a),*),
+            8 => $f::<8, $($g),*>($($a),*),
+            _ => $f::<0, $($g),*>($($a),*),
+        }
+    };
+}
+pub(crate) use crate::by_dim;
+
 /// the two terms of the chain's forward dynamics: b = RNEA(q, qd, 0) (C qd + g, with friction
 /// when `opts.friction`; Featherstone 2008, Table 5.1) into `bias` (n) and M(q) by the chain CRBA
-/// (Table 6.2, armature when `opts.armature`) into `mass` (n x n, row-major); sin / cos of q given
+/// (Table 6.2, armature when `opts.armature`) into `mass` (n x n, row-major); sin / cos of q given;
+/// n = N when N > 0
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn chain_terms<const F: bool>(
+pub(crate) fn chain_terms<const N: usize, const F: bool>(
     model: &Model, chain: &RzChain, sin: &[f64], cos: &[f64], qd: &[f64], opts: &DynOptions, bias: &mut [f64], mass: &mut [f64],
 ) {
-    rnea_single::<F, true, false>(model, chain, sin, cos, qd, &[], opts, bias);
+    let links = &chain.links[..dim::<N>(chain.links.len())];
+    rnea_single::<F, true, false>(model, links, sin, cos, qd, &[], opts, bias);
     let armature = opts.armature;
-    crba_k::<F>(&chain.links, sin, cos, |i| if armature { model.joints[i].armature() } else { 0.0 }, mass);
+    crba_k::<F>(links, sin, cos, |i| if armature { model.joints[i].armature() } else { 0.0 }, mass);
+}
+
+/// M x = r in place: the factorisation M = L D L^T (L unit lower triangular, D diagonal; the
+/// square-root-free Cholesky, Golub & Van Loan 2013, Alg. 4.1.2) row by row into the strict lower
+/// triangle of `l` (n x n, row-major; the upper triangle is not read), then L y = r,
+/// L^T x = D^-1 y; n = N when N > 0 (unrolled, on the stack). False (`l`, `r` unspecified) when M
+/// is not safely positive definite
+#[inline(always)]
+pub(crate) fn spd_solve<const N: usize, const F: bool>(l: &mut [f64], n: usize, r: &mut [f64]) -> bool {
+    let n = dim::<N>(n);
+    let (l, r) = (&mut l[..n * n], &mut r[..n]);
+    // row i: u_ij = L_ij D_j = m_ij - sum_k<j u_ik L_jk, D_i = m_ii - sum_k<i u_ik L_ik; 1 / D_i kept
+    let mut inv = [0.0; MAX_DOF];
+    for i in 0..n {
+        let mut u = [0.0; MAX_DOF];
+        for j in 0..i {
+            let mut t = l[i * n + j];
+            for k in 0..j {
+                t = fnm::<f64, F>(u[k], l[j * n + k], t);
+            }
+            u[j] = t;
+        }
+        let mut d = l[i * n + i];
+        for k in 0..i {
+            let lik = u[k] * inv[k];
+            l[i * n + k] = lik;
+            d = fnm::<f64, F>(u[k], lik, d);
+        }
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // also catches NaN
+        if !(d > 1e-12 * l[i * n + i].abs()) || !d.is_finite() {
+            return false;
+        }
+        inv[i] = 1.0 / d;
+    }
+    // L y = r, then x = D^-1 y - L^T x (from the last row up)
+    for i in 0..n {
+        let mut t = r[i];
+        for k in 0..i {
+            t = fnm::<f64, F>(l[i * n + k], r[k], t);
+        }
+        r[i] = t;
+    }
+    for i in (0..n).rev() {
+        let mut t = r[i] * inv[i];
+        for k in i + 1..n {
+            t = fnm::<f64, F>(l[k * n + i], r[k], t);
+        }
+        r[i] = t;
+    }
+    true
 }
 
 /// forward dynamics on the chain: M qdd = tau - b (b = RNEA(q, qd, 0) with friction), by CRBA and
@@ -28,46 +108,21 @@ pub(crate) fn chain_terms<const F: bool>(
 pub(crate) fn forward_single<const F: bool>(
     model: &Model, chain: &RzChain, sin: &[f64], cos: &[f64], qd: &[f64], tau: &[f64], opts: &DynOptions, mass: &mut [f64], qdd: &mut [f64],
 ) -> bool {
-    let n = chain.links.len();
+    by_dim!(chain.links.len(), forward_n::<F>(model, chain, sin, cos, qd, tau, opts, mass, qdd))
+}
+
+/// `forward_single` with n = N when N > 0
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn forward_n<const N: usize, const F: bool>(
+    model: &Model, chain: &RzChain, sin: &[f64], cos: &[f64], qd: &[f64], tau: &[f64], opts: &DynOptions, mass: &mut [f64], qdd: &mut [f64],
+) -> bool {
+    let n = dim::<N>(chain.links.len());
     let (qdd, tau) = (&mut qdd[..n], &tau[..n]);
     let mut bias = [0.0; MAX_DOF];
-    chain_terms::<F>(model, chain, sin, cos, qd, opts, &mut bias[..n], mass);
-    let l = &mut mass[..n * n];
-    // in-place Cholesky M = L L^T (lower triangle, row-major l[i * n + k]), storing 1 / L_jj
-    let mut inv = [0.0; MAX_DOF];
-    for j in 0..n {
-        let mut s = l[j * n + j];
-        for k in 0..j {
-            s = fnm::<f64, F>(l[j * n + k], l[j * n + k], s);
-        }
-        #[allow(clippy::neg_cmp_op_on_partial_ord)] // also catches NaN
-        if !(s > 1e-12 * l[j * n + j].abs()) || !s.is_finite() {
-            return false;
-        }
-        let d = 1.0 / s.sqrt();
-        inv[j] = d;
-        for i in j + 1..n {
-            let mut t = l[i * n + j];
-            for k in 0..j {
-                t = fnm::<f64, F>(l[i * n + k], l[j * n + k], t);
-            }
-            l[i * n + j] = t * d;
-        }
-    }
-    // L y = tau - b, then L^T x = y
+    chain_terms::<N, F>(model, chain, sin, cos, qd, opts, &mut bias[..n], mass);
     for i in 0..n {
-        let mut t = tau[i] - bias[i];
-        for k in 0..i {
-            t = fnm::<f64, F>(l[i * n + k], qdd[k], t);
-        }
-        qdd[i] = t * inv[i];
+        qdd[i] = tau[i] - bias[i];
     }
-    for i in (0..n).rev() {
-        let mut t = qdd[i];
-        for k in i + 1..n {
-            t = fnm::<f64, F>(l[k * n + i], qdd[k], t);
-        }
-        qdd[i] = t * inv[i];
-    }
-    true
+    spd_solve::<N, F>(mass, n, qdd)
 }

@@ -2,7 +2,7 @@
 //! over the lane type: one state (`f64`, `rnea_single`) or N states in lanes (`rnea_rows.rs`),
 //! reading its inputs and writing its torques through `RneaIo`.
 use crate::dynamics::kernels::chain_step::{add_cross, imul, rot_in, rot_out, sub_cross};
-use crate::model::rz_chain::{RzChain, RzLink, MAX_DOF};
+use crate::model::rz_chain::{RzLink, MAX_DOF};
 use crate::model::Model;
 use crate::simd::{fm, fnm, Ln, V3};
 use crate::spatial::{friction, gravity_in_frame0, DynOptions};
@@ -119,19 +119,19 @@ pub(crate) fn rnea_k<T: Ln, const F: bool, const VEL: bool, const ACC: bool>(lin
     }
 }
 
-/// single-state inverse dynamics on the chain (sin and cos of q already in `sin`, `cos`)
+/// single-state inverse dynamics on the chain's `links` (sin and cos of q already in `sin`, `cos`)
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn rnea_single<const F: bool, const VEL: bool, const ACC: bool>(
-    model: &Model, chain: &RzChain, sin: &[f64], cos: &[f64], qd: &[f64], qdd: &[f64], opts: &DynOptions, tau: &mut [f64],
+    model: &Model, links: &[RzLink], sin: &[f64], cos: &[f64], qd: &[f64], qdd: &[f64], opts: &DynOptions, tau: &mut [f64],
 ) {
-    let n = chain.links.len();
+    let n = links.len();
     let g0 = gravity_in_frame0(&model.base_xz, &opts.gravity);
     let (sin, cos, tau) = (&sin[..n], &cos[..n], &mut tau[..n]);
     let qd = if VEL { &qd[..n] } else { qd };
     let qdd = if ACC { &qdd[..n] } else { qdd };
     let mut io = SingleIo::<VEL, ACC> { model, opts, sin, cos, qd, qdd, tau };
-    rnea_k::<f64, F, VEL, ACC>(&chain.links, [g0.x, g0.y, g0.z], &mut io);
+    rnea_k::<f64, F, VEL, ACC>(links, [g0.x, g0.y, g0.z], &mut io);
 }
 
 struct SingleIo<'a, const VEL: bool, const ACC: bool> {
