@@ -11,16 +11,18 @@ fn locate(h: f64, rows: usize, t: f64) -> (usize, f64) {
         return (0, 0.0);
     }
     let u = t / h;
-    let r = u.round();
+    // floor(u) by truncation (u > 0), without a libm call
+    let i = u as usize;
+    let f = u - i as f64;
     // on a sample (to rounding): read it exactly
-    if (u - r).abs() < 1e-9 * u.max(1.0) {
-        return ((r as usize).min(rows - 1), 0.0);
+    let tol = 1e-9 * u.max(1.0);
+    if f < tol || 1.0 - f < tol {
+        return ((i + usize::from(f >= tol)).min(rows - 1), 0.0);
     }
-    let i = u.floor() as usize;
     if i >= rows - 1 {
         return (rows - 1, 0.0);
     }
-    (i, u - i as f64)
+    (i, f)
 }
 
 fn check_grid(what: &str, h: f64, rows: usize, n: usize, lens: &[usize]) -> Result<()> {
@@ -116,14 +118,34 @@ impl Reference {
     pub fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
         let n = self.n;
         let (i, s) = locate(self.h, self.rows, t);
-        let r0 = i * n;
         if s == 0.0 {
+            let r0 = i * n;
             q[..n].copy_from_slice(&self.q[r0..r0 + n]);
             qd[..n].copy_from_slice(&self.qd[r0..r0 + n]);
             qdd[..n].copy_from_slice(&self.qdd[r0..r0 + n]);
             return;
         }
-        let r1 = r0 + n;
+        self.between(i, s, q, qd, qdd);
+    }
+
+    /// q_d(t), qd_d(t), qdd_d(t): the rows themselves when t is on the grid (no copy), else
+    /// interpolated into `q`, `qd`, `qdd`
+    #[inline]
+    pub fn at<'a>(&'a self, t: f64, q: &'a mut [f64], qd: &'a mut [f64], qdd: &'a mut [f64]) -> (&'a [f64], &'a [f64], &'a [f64]) {
+        let n = self.n;
+        let (i, s) = locate(self.h, self.rows, t);
+        if s == 0.0 {
+            let r0 = i * n;
+            return (&self.q[r0..r0 + n], &self.qd[r0..r0 + n], &self.qdd[r0..r0 + n]);
+        }
+        self.between(i, s, q, qd, qdd);
+        (&q[..n], &qd[..n], &qdd[..n])
+    }
+
+    /// the interpolation at fraction s between samples i and i + 1
+    fn between(&self, i: usize, s: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        let n = self.n;
+        let (r0, r1) = (i * n, (i + 1) * n);
         for k in 0..n {
             q[k] = hermite(self.q[r0 + k], self.qd[r0 + k], self.q[r1 + k], self.qd[r1 + k], self.h, s);
             qd[k] = hermite(self.qd[r0 + k], self.qdd[r0 + k], self.qd[r1 + k], self.qdd[r1 + k], self.h, s);

@@ -12,6 +12,7 @@ use super::noise::Rng;
 use super::shared::SharedTerms;
 use super::signal::{Reference, Signal};
 use crate::dynamics::aba::forward_dynamics;
+use crate::dynamics::kernels::fd::{by_dim, dim};
 use crate::error::{Error, Result};
 use crate::model::data::Data;
 use crate::model::Model;
@@ -165,8 +166,9 @@ impl SimOutput {
     }
 }
 
-/// the loop's buffers and everything a stage needs
-struct Loop<'a, C: Controller + ?Sized> {
+/// the loop's buffers and everything a stage needs; n = N when N > 0 (the joint count fixed at
+/// compile time for n <= 8: the loops over joints unrolled, the copies inlined)
+struct Loop<'a, const N: usize, C: Controller + ?Sized> {
     plant: &'a Model,
     pdata: &'a mut Data,
     ctrl: &'a mut C,
@@ -192,10 +194,19 @@ struct Loop<'a, C: Controller + ?Sized> {
     shared: Option<SharedTerms>,
 }
 
-impl<C: Controller + ?Sized> Loop<'_, C> {
+impl<const N: usize, C: Controller + ?Sized> Loop<'_, N, C> {
+    /// the number of joints
+    #[inline(always)]
+    fn n(&self) -> usize {
+        dim::<N>(self.n)
+    }
+
     /// draw the measurement noise for the next sample
     fn draw_noise(&mut self) {
-        for i in 0..self.n {
+        if self.s.noise_q.is_empty() && self.s.noise_qd.is_empty() {
+            return;
+        }
+        for i in 0..self.n() {
             self.nq[i] = self.s.noise_q.get(i).map_or(0.0, |s| s * self.rng.normal());
             self.nqd[i] = self.s.noise_qd.get(i).map_or(0.0, |s| s * self.rng.normal());
         }
@@ -203,13 +214,7 @@ impl<C: Controller + ?Sized> Loop<'_, C> {
 
     /// what the sensors give: q + noise (quantised), qd + noise
     fn measure(&mut self, q: &[f64], qd: &[f64]) {
-        // sharing the dynamics implies exact sensors: the true state
-        if self.shared.is_some() {
-            self.qm.copy_from_slice(q);
-            self.qdm.copy_from_slice(qd);
-            return;
-        }
-        for i in 0..self.n {
+        for i in 0..self.n() {
             let mut x = q[i] + self.nq[i];
             if let Some(&r) = self.s.quantum.get(i) {
                 if r > 0.0 {
@@ -221,13 +226,15 @@ impl<C: Controller + ?Sized> Loop<'_, C> {
         }
     }
 
-    /// tau_c = controller(t, measured state, reference), checked finite and saturated
-    fn control(&mut self, t: f64, xc: &[f64], xcdot: &mut [f64]) -> Result<()> {
-        self.reference.eval(t, &mut self.q_r, &mut self.qd_r, &mut self.qdd_r);
+    /// tau_c = controller(t, measured state, reference), checked finite and saturated; the
+    /// reference rows are read in place when t is on its grid
+    fn control(&mut self, t: f64, q: &[f64], qd: &[f64], xc: &[f64], xcdot: &mut [f64]) -> Result<()> {
+        let n = self.n();
+        let (q_d, qd_d, qdd_d) = self.reference.at(t, &mut self.q_r, &mut self.qd_r, &mut self.qdd_r);
         let terms = self.shared.as_ref().map(|s| (&s.m[..], &s.b0[..]));
-        let c = CtrlIn { t, q: &self.qm, qd: &self.qdm, q_d: &self.q_r, qd_d: &self.qd_r, qdd_d: &self.qdd_r, terms };
+        let c = CtrlIn { t, q: &q[..n], qd: &qd[..n], q_d, qd_d, qdd_d, terms };
         self.ctrl.eval(&c, xc, &mut self.tau_c, xcdot)?;
-        for i in 0..self.n {
+        for i in 0..n {
             let u = self.tau_c[i];
             if !u.is_finite() {
                 return Err(Error::OutOfRange { what: format!("controller at t = {t:.6} s"), detail: format!("the torque of joint q{} is {u} (the closed loop diverged or the law is undefined here)", i + 1) });
@@ -244,7 +251,7 @@ impl<C: Controller + ?Sized> Loop<'_, C> {
         if let Some(d) = &self.s.disturbance {
             d.eval(t, &mut self.dist);
         }
-        for i in 0..self.n {
+        for i in 0..self.n() {
             let mut f = 0.0;
             if let Some(&fv) = self.s.viscous.get(i) {
                 f += fv * qd[i];
@@ -267,18 +274,29 @@ impl<C: Controller + ?Sized> Loop<'_, C> {
     /// z_dot = (qd, qdd, x_c_dot) at a stage; the controller runs here when continuous
     fn rates(&mut self, t: f64, q: &[f64], qd: &[f64], xc: &[f64], qdd: &mut [f64], xcdot: &mut [f64]) -> Result<()> {
         if self.s.hold == 0 {
-            self.measure(q, qd);
             if let Some(sh) = &mut self.shared {
+                // sharing the dynamics implies exact sensors: the controller sees the true state
                 sh.compute(self.plant, self.pdata, q, qd);
+                self.control(t, q, qd, xc, xcdot)?;
+            } else {
+                self.measure(q, qd);
+                self.control_measured(t, xc, xcdot)?;
             }
-            self.control(t, xc, xcdot)?;
         }
         self.plant_qdd(t, q, qd, qdd)
     }
 
+    /// `control` on the sensors' reading (qm, qdm)
+    fn control_measured(&mut self, t: f64, xc: &[f64], xcdot: &mut [f64]) -> Result<()> {
+        let (qm, qdm) = (std::mem::take(&mut self.qm), std::mem::take(&mut self.qdm));
+        let r = self.control(t, &qm, &qdm, xc, xcdot);
+        (self.qm, self.qdm) = (qm, qdm);
+        r
+    }
+
     /// a controller sample at the start of step k (held-torque mode)
     fn sample(&mut self, t: f64, q: &[f64], qd: &[f64], xc: &mut [f64], xcdot: &mut [f64], period: f64) -> Result<()> {
-        let n = self.n;
+        let n = self.n();
         self.draw_noise();
         self.measure(q, qd);
         // push into the delay line, read the sample `delay` back
@@ -291,7 +309,7 @@ impl<C: Controller + ?Sized> Loop<'_, C> {
         let old = self.ring_at;
         self.qm.copy_from_slice(&self.ring[old * 2 * n..old * 2 * n + n]);
         self.qdm.copy_from_slice(&self.ring[old * 2 * n + n..(old + 1) * 2 * n]);
-        self.control(t, xc, xcdot)?;
+        self.control_measured(t, xc, xcdot)?;
         // the controller's states advance over the sample period (forward Euler)
         for (x, d) in xc.iter_mut().zip(xcdot.iter()) {
             *x += period * d;
@@ -329,6 +347,13 @@ pub fn simulate<C: Controller + ?Sized>(plant: &Model, pdata: &mut Data, ctrl: &
     }
     plant.check_q("q0", q0)?;
     plant.check_q("qd0", qd0)?;
+    by_dim!(n, run::<C>(plant, pdata, ctrl, reference, setup, q0, qd0, out))
+}
+
+/// `simulate` after its checks, with n = N when N > 0
+#[allow(clippy::too_many_arguments)]
+fn run<const N: usize, C: Controller + ?Sized>(plant: &Model, pdata: &mut Data, ctrl: &mut C, reference: &Reference, setup: &SimSetup, q0: &[f64], qd0: &[f64], out: &mut SimOutput) -> Result<()> {
+    let n = dim::<N>(plant.nv());
     let (ns, td) = (ctrl.n_states(), ctrl.task_dim());
     if out.rows != setup.steps + 1 || out.n != n || out.task_dim != td || out.n_states != ns {
         *out = SimOutput::new(n, setup.steps, td, ns);
@@ -339,7 +364,7 @@ pub fn simulate<C: Controller + ?Sized>(plant: &Model, pdata: &mut Data, ctrl: &
     let sees_truth = setup.share && setup.hold == 0 && exact(&setup.noise_q) && exact(&setup.noise_qd) && exact(&setup.quantum);
     let shared = if sees_truth { SharedTerms::new(plant, &setup.opts, ctrl.shares_dynamics()) } else { None };
     out.shared = shared.is_some();
-    let mut lp = Loop {
+    let mut lp = Loop::<N, C> {
         plant, pdata, ctrl, reference, s: setup, n, rng: Rng::new(setup.seed),
         qm: z(), qdm: z(), nq: z(), nqd: z(), q_r: z(), qd_r: z(), qdd_r: z(), tau_c: z(), tau_p: z(), dist: z(),
         ring: vec![0.0; 2 * n * (setup.delay + 1)], ring_at: 0, shared,
@@ -386,22 +411,18 @@ pub fn simulate<C: Controller + ?Sized>(plant: &Model, pdata: &mut Data, ctrl: &
 
 /// row k of the record: state, reference, torque, acceleration, task record, controller states
 #[allow(clippy::too_many_arguments)]
-fn record_row<C: Controller + ?Sized>(lp: &mut Loop<'_, C>, out: &mut SimOutput, k: usize, t: f64, q: &[f64], qd: &[f64], xc: &[f64], qdd: &mut [f64], xcdot: &mut [f64]) -> Result<()> {
-    let n = lp.n;
+fn record_row<const N: usize, C: Controller + ?Sized>(lp: &mut Loop<'_, N, C>, out: &mut SimOutput, k: usize, t: f64, q: &[f64], qd: &[f64], xc: &[f64], qdd: &mut [f64], xcdot: &mut [f64]) -> Result<()> {
+    let n = lp.n();
     lp.rates(t, q, qd, xc, qdd, xcdot)?;
-    if lp.s.hold > 0 {
-        // the reference at t (the controller read it at its own sample time)
-        lp.reference.eval(t, &mut lp.q_r, &mut lp.qd_r, &mut lp.qdd_r);
-    }
-    let r = k * n..(k + 1) * n;
+    let r = k * n;
     out.t[k] = t;
-    out.q[r.clone()].copy_from_slice(q);
-    out.qd[r.clone()].copy_from_slice(qd);
-    out.qdd[r.clone()].copy_from_slice(qdd);
-    out.tau[r.clone()].copy_from_slice(&lp.tau_c);
-    out.q_ref[r.clone()].copy_from_slice(&lp.q_r);
-    out.qd_ref[r.clone()].copy_from_slice(&lp.qd_r);
-    out.qdd_ref[r].copy_from_slice(&lp.qdd_r);
+    out.q[r..][..n].copy_from_slice(&q[..n]);
+    out.qd[r..][..n].copy_from_slice(&qd[..n]);
+    out.qdd[r..][..n].copy_from_slice(&qdd[..n]);
+    out.tau[r..][..n].copy_from_slice(&lp.tau_c[..n]);
+    // the reference at t straight into the record (what a continuous controller read; a sampled
+    // one read it at its own sample time)
+    lp.reference.eval(t, &mut out.q_ref[r..][..n], &mut out.qd_ref[r..][..n], &mut out.qdd_ref[r..][..n]);
     let td = out.task_dim;
     if td > 0 {
         lp.ctrl.task_record(&mut out.task[k * td..(k + 1) * td]);
@@ -414,33 +435,30 @@ fn record_row<C: Controller + ?Sized>(lp: &mut Loop<'_, C>, out: &mut SimOutput,
 /// one plant step of length h from t0; `have_k1`: kv[..n], kx[..ns] already hold the rates at
 /// (t0, q, qd, xc)
 #[allow(clippy::too_many_arguments)]
-fn step<C: Controller + ?Sized>(lp: &mut Loop<'_, C>, method: Method, t0: f64, h: f64, have_k1: bool, q: &mut [f64], qd: &mut [f64], xc: &mut [f64], kq: &mut [f64], kv: &mut [f64], kx: &mut [f64], zq: &mut [f64], zv: &mut [f64], zx: &mut [f64]) -> Result<()> {
-    let (n, ns) = (lp.n, xc.len());
+fn step<const N: usize, C: Controller + ?Sized>(lp: &mut Loop<'_, N, C>, method: Method, t0: f64, h: f64, have_k1: bool, q: &mut [f64], qd: &mut [f64], xc: &mut [f64], kq: &mut [f64], kv: &mut [f64], kx: &mut [f64], zq: &mut [f64], zv: &mut [f64], zx: &mut [f64]) -> Result<()> {
+    let (n, ns) = (lp.n(), xc.len());
     let cont = lp.s.hold == 0;
     match method {
         Method::Rk4 => {
-            // k_i = f(t0 + c_i h, z + a_i h k_{i-1}), c = a = (0, 1/2, 1/2, 1)
+            // k_i = f(t0 + c_i h, z + a_i h k_{i-1}), c = a = (0, 1/2, 1/2, 1); k_1 at the state
+            // itself, usually known from the record
             const C: [f64; 4] = [0.0, 0.5, 0.5, 1.0];
-            for st in 0..4 {
-                if st == 0 {
-                    zq.copy_from_slice(q);
-                    zv.copy_from_slice(qd);
-                    zx.copy_from_slice(xc);
-                } else {
-                    let a = C[st] * h;
-                    for i in 0..n {
-                        zq[i] = q[i] + a * kq[(st - 1) * n + i];
-                        zv[i] = qd[i] + a * kv[(st - 1) * n + i];
-                    }
-                    for j in 0..ns {
-                        zx[j] = xc[j] + if cont { a * kx[(st - 1) * ns + j] } else { 0.0 };
-                    }
+            kq[..n].copy_from_slice(&qd[..n]);
+            if !have_k1 {
+                lp.rates(t0, q, qd, xc, &mut kv[..n], &mut kx[..ns])?;
+            }
+            for st in 1..4 {
+                let a = C[st] * h;
+                for i in 0..n {
+                    zq[i] = q[i] + a * kq[(st - 1) * n + i];
+                    zv[i] = qd[i] + a * kv[(st - 1) * n + i];
+                    kq[st * n + i] = zv[i];
                 }
-                kq[st * n..(st + 1) * n].copy_from_slice(zv);
-                if st > 0 || !have_k1 {
-                    let (kv_s, kx_s) = (&mut kv[st * n..(st + 1) * n], &mut kx[st * ns..(st + 1) * ns]);
-                    lp.rates(t0 + C[st] * h, zq, zv, zx, kv_s, kx_s)?;
+                for j in 0..ns {
+                    zx[j] = xc[j] + if cont { a * kx[(st - 1) * ns + j] } else { 0.0 };
                 }
+                let (kv_s, kx_s) = (&mut kv[st * n..][..n], &mut kx[st * ns..(st + 1) * ns]);
+                lp.rates(t0 + C[st] * h, &zq[..n], &zv[..n], zx, kv_s, kx_s)?;
             }
             let w = h / 6.0;
             for i in 0..n {
