@@ -102,6 +102,32 @@ def test_a_python_controller_that_returns_nan_or_the_wrong_shape(arm):
         rd.simulate(arm, bad, None, t_final=0.1)
 
 
+def test_a_python_controller_may_keep_its_arrays(arm):
+    # q and qd are new arrays each call (kept ones are never written over); the reference
+    # arrays are read-only, shared by the calls at the same reference sample
+    kept, refs = [], []
+
+    def law(t, q, qd, r):
+        kept.append((t, q, qd))
+        refs.append(r)
+        with pytest.raises(ValueError, match="read-only"):
+            r[0][0] = 1.0
+        q_d, qd_d, qdd_d = r
+        return 50.0 * (q_d - q) + 10.0 * (qd_d - qd)
+
+    ref = rd.trajectory.quintic([0.0, 0.0], [0.4, -0.3], duration=0.1)
+    res = rd.simulate(arm, law, ref, t_final=0.1, q0=[0.0, 0.0])
+    assert len(kept) == 4 * 100 + 1 and len({id(q) for _, q, _ in kept}) == len(kept)
+    # the record's rows are the state the law saw at each step's first stage
+    first = {round(t, 9): (q, qd) for t, q, qd in kept}
+    for k in (0, 37, 100):
+        q, qd = first[round(res.t[k], 9)]
+        assert np.array_equal(q, res.q[k]) and np.array_equal(qd, res.qd[k])
+    # one reference tuple per sample time (RK4's two mid stages share theirs), its values exact
+    assert len({id(r) for r in refs}) == 2 * 100 + 1
+    np.testing.assert_array_equal(refs[-1][0], res.q_ref[-1])
+
+
 def test_saturation_caps_the_torque(arm):
     res = rd.simulate(arm, rc.ComputedTorque(arm, kp=400, kd=40), [1.0, 0.5], t_final=2.0, tau_max=[20.0, 8.0], q0=[0.0, 0.0])
     assert np.all(np.abs(res.tau) <= [20.0, 8.0])

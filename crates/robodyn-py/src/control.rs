@@ -2,8 +2,9 @@
 //! released, or a Python callable called back with the GIL), `_control_simulate_batch` (many
 //! runs over rayon, GIL released), `_ilc_update`. The Python package (`robodyn.control`) builds
 //! the dictionaries these read; the core checks every size and value.
+use crate::convert::{fast_vec, new_raw};
 use crate::{array_data, as_array, PyModel};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{npyffi, PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
@@ -196,6 +197,66 @@ struct PyLaw<'py> {
     f: Bound<'py, PyAny>,
     n: usize,
     error: Option<PyErr>,
+    /// the last reference tuple handed out (read-only arrays) and its values (3 n): the calls at
+    /// the same reference sample (RK4's two mid stages, a step's last stage and the next record)
+    /// share it
+    ref_tuple: Option<Bound<'py, PyTuple>>,
+    ref_vals: Vec<f64>,
+}
+
+/// a new float64 array holding `v`; read-only unless `writeable`
+fn new_array<'py>(py: Python<'py>, v: &[f64], writeable: bool) -> PyResult<Bound<'py, PyAny>> {
+    let (a, d) = new_raw(py, &[v.len()])?;
+    d.copy_from_slice(v);
+    if !writeable {
+        // SAFETY: `a` is the numpy array just made (PyArray_CLEARFLAGS on its flags)
+        unsafe { (*(a.as_ptr() as *mut npyffi::PyArrayObject)).flags &= !npyffi::NPY_ARRAY_WRITEABLE };
+    }
+    Ok(a)
+}
+
+impl<'py> PyLaw<'py> {
+    fn new(py: Python<'py>, f: Bound<'py, PyAny>, n: usize) -> PyLaw<'py> {
+        PyLaw { py, f, n, error: None, ref_tuple: None, ref_vals: vec![f64::NAN; 3 * n] }
+    }
+
+    /// (q_d, qd_d, qdd_d) as read-only arrays: the previous call's tuple when the values are the
+    /// same (to the bit), a new one otherwise
+    fn reference(&mut self, c: &CtrlIn<'_>) -> PyResult<Bound<'py, PyTuple>> {
+        let n = self.n;
+        let same = |v: &[f64], o: usize| v.iter().zip(&self.ref_vals[o..o + n]).all(|(a, b)| a.to_bits() == b.to_bits());
+        if let Some(t) = &self.ref_tuple {
+            if same(c.q_d, 0) && same(c.qd_d, n) && same(c.qdd_d, 2 * n) {
+                return Ok(t.clone());
+            }
+        }
+        let py = self.py;
+        let t = PyTuple::new(py, [new_array(py, c.q_d, false)?, new_array(py, c.qd_d, false)?, new_array(py, c.qdd_d, false)?])?;
+        for (o, v) in [(0, c.q_d), (n, c.qd_d), (2 * n, c.qdd_d)] {
+            self.ref_vals[o..o + n].copy_from_slice(&v[..n]);
+        }
+        self.ref_tuple = Some(t.clone());
+        Ok(t)
+    }
+
+    /// f(t, q, qd, ref) into `tau`: new writeable arrays q, qd (the callable may keep them); a
+    /// C-ordered float64 answer read in place, anything else converted by numpy
+    fn call(&mut self, c: &CtrlIn<'_>, tau: &mut [f64]) -> PyResult<()> {
+        let (py, n) = (self.py, self.n);
+        let r = self.reference(c)?;
+        let out = self.f.call1((c.t, new_array(py, c.q, true)?, new_array(py, c.qd, true)?, r))?;
+        if let Some(v) = fast_vec(&out, n) {
+            tau[..n].copy_from_slice(v);
+            return Ok(());
+        }
+        let a = as_array(&out, "controller output")?;
+        let (v, shape) = array_data(&a);
+        if v.len() != n {
+            return Err(PyValueError::new_err(format!("the controller returned shape {shape:?}, expected ({n},) torques")));
+        }
+        tau[..n].copy_from_slice(&v);
+        Ok(())
+    }
 }
 
 impl Controller for PyLaw<'_> {
@@ -203,19 +264,7 @@ impl Controller for PyLaw<'_> {
         self.n
     }
     fn eval(&mut self, c: &CtrlIn<'_>, _x: &[f64], tau: &mut [f64], _xdot: &mut [f64]) -> robodyn::Result<()> {
-        let py = self.py;
-        let mut call = || -> PyResult<()> {
-            let r = PyTuple::new(py, [PyArray1::from_slice(py, c.q_d), PyArray1::from_slice(py, c.qd_d), PyArray1::from_slice(py, c.qdd_d)])?;
-            let out = self.f.call1((c.t, PyArray1::from_slice(py, c.q), PyArray1::from_slice(py, c.qd), r))?;
-            let a = as_array(&out, "controller output")?;
-            let (v, shape) = array_data(&a);
-            if v.len() != self.n {
-                return Err(PyValueError::new_err(format!("the controller returned shape {shape:?}, expected ({},) torques", self.n)));
-            }
-            tau[..self.n].copy_from_slice(&v);
-            Ok(())
-        };
-        call().map_err(|e| {
+        self.call(c, tau).map_err(|e| {
             self.error = Some(e);
             robodyn::Error::OutOfRange { what: "controller".into(), detail: format!("the Python controller raised at t = {:.6} s", c.t) }
         })
@@ -251,7 +300,7 @@ fn _control_simulate<'py>(py: Python<'py>, plant: &Bound<'py, PyModel>, controll
         let mut ctrl = builtin_from(&cm, d)?;
         py.detach(|| simulate(&pm, &mut pd, &mut ctrl, &r, &s, &q0, &qd0, &mut out)).map_err(err)?;
     } else {
-        let mut ctrl = PyLaw { py, f: law.clone(), n, error: None };
+        let mut ctrl = PyLaw::new(py, law.clone(), n);
         let res = simulate(&pm, &mut pd, &mut ctrl, &r, &s, &q0, &qd0, &mut out);
         if let Some(e) = ctrl.error.take() {
             return Err(e);
