@@ -176,7 +176,9 @@ def simulate(robot, controller, reference=None, t_final: float = 1.0, dt: float 
 
     - ``robot``: the controller's model (a controller built with its own model uses that one).
     - ``controller``: a :mod:`robodyn.control` controller or a callable
-      ``controller(t, q, qd, (q_d, qd_d, qdd_d)) -> tau``.
+      ``controller(t, q, qd, (q_d, qd_d, qdd_d)) -> tau``: q and qd are new arrays at each
+      call (it may keep them); the reference arrays are read-only, one tuple shared by the
+      calls at the same reference time (copy them to modify); tau as (n,) values.
     - ``reference``: a set-point (n,), a trajectory (``robodyn.trajectory``, at rest at its last
       position after its end), a callable
       ``t -> (q, qd, qdd)``, ``(t, q, qd, qdd)`` arrays, or None (hold q0).

@@ -4,6 +4,7 @@ use super::gain::Gain;
 use crate::math::linalg::{cholesky, cholesky_solve};
 use super::shared::law_torque;
 use super::signal::Signal;
+use crate::dynamics::kernels::fd::{by_dim, dim};
 use crate::dynamics::rnea::{gravity_torques, inverse_dynamics};
 use crate::error::{Error, Result};
 use crate::identification::{param_count, regressor_slotine_li, RegressorOptions, RegressorWork};
@@ -280,6 +281,21 @@ impl BuiltIn {
     }
 }
 
+/// a = qdd_d + Kd e_dot + Kp e (one pass for diagonal gains; n = N when N > 0)
+#[inline(always)]
+fn pd_accel<const N: usize>(n: usize, qdd_d: &[f64], kd: &Gain, ed: &[f64], kp: &Gain, e: &[f64], a: &mut [f64]) {
+    let n = dim::<N>(n);
+    if kd.diag && kp.diag {
+        for i in 0..n {
+            a[i] = qdd_d[i] + kd.d(i) * ed[i] + kp.d(i) * e[i];
+        }
+        return;
+    }
+    a[..n].copy_from_slice(&qdd_d[..n]);
+    kd.apply_add(ed, a);
+    kp.apply_add(e, a);
+}
+
 /// y = sat(x) = clamp(x, -1, 1) (sign when the layer is 0)
 #[inline]
 fn sat(x: f64, phi: f64) -> f64 {
@@ -332,9 +348,10 @@ impl Controller for BuiltIn {
     fn eval(&mut self, c: &CtrlIn<'_>, x: &[f64], tau: &mut [f64], xdot: &mut [f64]) -> Result<()> {
         let n = self.model.nv();
         // tracking errors e = q_d - q, e_dot = qd_d - qd
+        let (e, ed) = (&mut self.w.e[..n], &mut self.w.ed[..n]);
         for i in 0..n {
-            self.w.e[i] = c.q_d[i] - c.q[i];
-            self.w.ed[i] = c.qd_d[i] - c.qd[i];
+            e[i] = c.q_d[i] - c.q[i];
+            ed[i] = c.qd_d[i] - c.qd[i];
         }
         match &self.law {
             Law::Pid { kp, ki, kd, tf, tau_max, anti_windup } => {
@@ -381,9 +398,7 @@ impl Controller for BuiltIn {
             Law::ComputedTorque { kp, kd, ki } => {
                 // a* = qdd_d + Kd e_dot + Kp e (+ Ki int e), then tau = RNEA(q, qd, a*)
                 let w = &mut self.w;
-                w.a[..n].copy_from_slice(c.qdd_d);
-                kd.apply_add(&w.ed, &mut w.a);
-                kp.apply_add(&w.e, &mut w.a);
+                by_dim!(n, pd_accel(n, c.qdd_d, kd, &w.ed, kp, &w.e, &mut w.a));
                 if !xdot.is_empty() {
                     ki.apply_add(&x[..n], &mut w.a);
                     xdot[..n].copy_from_slice(&w.e);
@@ -412,9 +427,7 @@ impl Controller for BuiltIn {
                     norm2 += wi * wi;
                 }
                 let scale = -rho / norm2.sqrt().max(*eps);
-                w.a[..n].copy_from_slice(c.qdd_d);
-                kd.apply_add(&w.ed, &mut w.a);
-                kp.apply_add(&w.e, &mut w.a);
+                by_dim!(n, pd_accel(n, c.qdd_d, kd, &w.ed, kp, &w.e, &mut w.a));
                 for i in 0..n {
                     w.a[i] += scale * w.t2[i];
                 }

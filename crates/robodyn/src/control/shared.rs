@@ -9,7 +9,7 @@
 //! `dynamics/kernels/fd.rs`, whose two terms (`chain_terms`) are computed here once for both and
 //! whose fixed-size Cholesky solve (`spd_solve`) the plant uses. Both run with n fixed at compile
 //! time for n <= 8 (`by_dim!`).
-use crate::dynamics::kernels::fd::{by_dim, chain_terms, spd_solve};
+use crate::dynamics::kernels::fd::{by_dim, chain_terms, dim, spd_solve};
 use crate::model::rz_chain::RzChain;
 use crate::model::data::Data;
 use crate::model::Model;
@@ -61,9 +61,16 @@ impl SharedTerms {
 /// the controller: tau = M a + b0 (+ its own friction when `opts.friction`), equal to
 /// RNEA(q, qd, a) with the same options
 pub fn law_torque(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &[f64], a: &[f64], tau: &mut [f64]) {
-    let n = b0.len();
+    by_dim!(b0.len(), law_torque_n(model, opts, m, b0, qd, a, tau))
+}
+
+/// `law_torque` with n = N when N > 0
+#[inline(always)]
+fn law_torque_n<const N: usize>(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &[f64], a: &[f64], tau: &mut [f64]) {
+    let n = dim::<N>(b0.len());
+    let (m, a) = (&m[..n * n], &a[..n]);
     for i in 0..n {
-        let row = &m[i * n..(i + 1) * n];
+        let row = &m[i * n..][..n];
         let f = if opts.friction { friction(&model.joints[i], qd[i]) } else { 0.0 };
         tau[i] = row.iter().zip(a).map(|(x, y)| x * y).sum::<f64>() + b0[i] + f;
     }
