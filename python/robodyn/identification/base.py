@@ -4,8 +4,8 @@ The regressor W (stacked over random states) has rank r < p: some columns are ze
 that never act) and some are linear combinations of others (parameters that act only in groups).
 The columns are scanned in the standard order (link 1 to n, ``XX, XY, ... , M``, then friction
 and armature); a column is kept when it is independent of the columns kept before it:
-``|R_kk| > tol * ||W_k||`` in a QR factorisation of W (``tol = 1e-8`` by default, the relative
-size of the component of column k outside the span of the previous columns) and
+``|R_kk| > tol * ||W_k||``, R_kk the norm of the component of column k outside the span of the
+columns kept before it (``tol = 1e-8`` by default; Gram–Schmidt against the kept columns) and
 ``|R_kk| > max(m, p) eps max_k ||W_k||`` (not round-off). The count is
 checked against the rank from a QR factorisation with column pivoting (numpy's rank rule
 ``|R_ii| > max(m, p) eps |R_11|``). Keeping proximal, earlier columns reproduces Khalil &
@@ -102,13 +102,33 @@ def _random_states(robot, samples: int, rng):
 
 
 def independent_columns(W: np.ndarray, tol: float = DEFAULT_TOL) -> np.ndarray:
-    """Indices of the columns of W kept by the sequential test ``|R_kk| > tol ||W_k||``."""
-    R = scipy.linalg.qr(W, mode="r", check_finite=False)[0]
-    d = np.abs(np.diag(R))
+    """Indices of the columns of W kept by the sequential test ``|R_kk| > tol ||W_k||``.
+
+    ``R_kk`` is the norm of the part of column k outside the span of the columns kept before it,
+    by Gram–Schmidt against those kept columns only, orthogonalised twice (CGS2, accurate to
+    round-off). A dependent column never enters the basis: in an unpivoted QR its round-off
+    remainder would define a reflector that then hides part of the later, independent columns.
+
+    >>> import numpy as np
+    >>> from robodyn.identification.base import independent_columns
+    >>> W = np.array([[1.0, 2.0, 0.0], [0.0, 0.0, 1.0], [1.0, 2.0, 1.0]])   # column 1 = 2 x column 0
+    >>> independent_columns(W)
+    array([0, 2])
+    """
     norms = np.linalg.norm(W, axis=0)
     # and above round-off of the whole matrix (columns that are zero up to round-off)
     floor = max(W.shape) * np.finfo(float).eps * (norms.max() if norms.size else 0.0)
-    return np.flatnonzero((d > tol * norms) & (d > floor))
+    Q = np.zeros((W.shape[0], 0))
+    kept = []
+    for k in range(W.shape[1]):
+        r = W[:, k]
+        for _ in range(2):
+            r = r - Q @ (Q.T @ r)
+        d = np.linalg.norm(r)
+        if d > tol * norms[k] and d > floor:
+            kept.append(k)
+            Q = np.column_stack([Q, r / d])
+    return np.array(kept, dtype=int)
 
 
 def pivoted_rank(W: np.ndarray) -> int:
