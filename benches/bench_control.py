@@ -7,7 +7,10 @@ q_d = 0.3 sin(2 t) (every joint), Kp = 100, Kd = 20, exact model, from the refer
 - Drake: continuous ``MultibodyPlant`` + ``InverseDynamicsController`` + ``Simulator`` with a
   fixed-step RK3 integrator at 1 ms (the controller is evaluated at every integrator stage).
 - robodyn, Rust loop: ``robodyn.simulate`` with ``ComputedTorque``, RK4 at 1 ms, the controller
-  at every stage (continuous control, 4 evaluations a step).
+  at every stage (continuous control, 4 evaluations a step). The whole call is timed; the row
+  below it takes off the time of the Python reference function sampled at the stage times
+  (``sample_reference``, timed on its own), since Drake samples the same function into its
+  spline before its timer starts.
 - robodyn, Python callback: the same law as a Python function calling ``inverse_dynamics``, in
   the same Rust loop, at every stage and with a 1 kHz zero-order hold.
 - ``simulate_batch``: 1000 runs (1 s each by default) with 1 and 2 threads (per-run time).
@@ -128,6 +131,9 @@ def main():
 
     # --- robodyn, Rust loop ----------------------------------------------------------------
     rust_t, res = best(lambda: rd.simulate(robot, ct, reference, T_FINAL, DT, q0=q0, qd0=qd0), rep)
+    # the part of that call spent in the reference function (Drake samples it before its timer)
+    steps = int(round(T_FINAL / DT))
+    ref_t, _ = best(lambda: rd.control.sample_reference(reference, robot.dof, DT, steps, q0), max(rep, 5))
 
     # --- robodyn, Python callback (the same law) -------------------------------------------
     def law(t, q, qd, r):
@@ -140,6 +146,7 @@ def main():
     print()
     print(f"{'run':44s} {'wall time':>10s} {'x real time':>12s} {'Drake / this':>13s}")
     rows = [("Drake RK3, InverseDynamicsController", drake_t), ("robodyn Rust loop, RK4, ComputedTorque", rust_t),
+            ("  the same less the reference function", rust_t - ref_t),
             ("robodyn Python callback, every stage", cb_t), ("robodyn Python callback, 1 kHz ZOH", zoh_t)]
     for name, t in rows:
         if np.isfinite(t):
@@ -164,7 +171,8 @@ def main():
 
     print(f"  speed-up 2 threads / 1 thread: {per[1] / per[2]:.2f} (load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
     if np.isfinite(drake_t):
-        print(f"\nsummary: Rust loop {drake_t / rust_t:.1f}x faster than Drake, {T_FINAL / rust_t:.0f}x real time; "
+        print(f"\nsummary: Rust loop {drake_t / rust_t:.1f}x faster than Drake, {T_FINAL / rust_t:.0f}x real time "
+              f"({T_FINAL / (rust_t - ref_t):.0f}x less the reference function); "
               f"Python callback {T_FINAL / cb_t:.0f}x (every stage) / {T_FINAL / zoh_t:.0f}x (1 kHz ZOH) real time")
 
 
