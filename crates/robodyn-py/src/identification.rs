@@ -2,13 +2,13 @@
 //!
 //! One state (n,) answers (n, p); a batch (N, n) answers (N, n, p), computed in parallel (rayon)
 //! with the GIL released, one `RegressorWork` per worker.
-use crate::convert::{fast_vec as fast_vector, joint_rows as read_joint_input, new_raw, Rows as JointInput};
+use crate::convert::{fast_vec as fast_vector, joint_rows as read_joint_input, new_raw, output, Rows as JointInput};
 use crate::{array_data, as_array, err, PyModel};
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use rayon::prelude::*;
-use robodyn::identification::{param_count, regressor, regressor_slotine_li, standard_parameters, CoulombLaw, RegressorOptions, RegressorWork};
+use robodyn::identification::{param_count, regressor, regressor_rows, regressor_slotine_li_rows, standard_parameters, CoulombLaw, RegressorOptions, RegressorWork};
 use robodyn::math::Vec3;
 use robodyn::Model;
 
@@ -58,12 +58,16 @@ fn options(model: &Model, gravity: Option<&Bound<'_, PyAny>>, friction: bool, ar
     Ok(RegressorOptions { gravity: gravity_of(model, gravity)?, friction: if friction { Some(coulomb_of(model, coulomb)?) } else { None }, armature })
 }
 
-/// the regressor for one state or a batch: `f(model, work, k, out)` fills the (n, p) block of
-/// row k; inputs must all be (n,) or all (N, n). `cols`: keep only these columns (in this order)
+/// rows of a batch per parallel task: a multiple of the 4 / 8 lanes of the chain kernel
+const CHUNK: usize = 64;
+
+/// the regressor for one state or a batch: `f(model, work, m, inputs, cols, out)` fills the m
+/// states' (n, pc) blocks (`robodyn::identification::regressor_rows`); inputs must all be (n,)
+/// or all (N, n); `cols`: keep only these columns (in this order); `out`: the caller's array
 #[allow(clippy::too_many_arguments)]
-fn run<'py, F>(py: Python<'py>, model: &Model, names: &[&str], inputs: &[&JointInput<'_>], p: usize, cols: Option<&[usize]>, f: F) -> PyResult<Bound<'py, PyAny>>
+fn run<'py, F>(py: Python<'py>, model: &Model, names: &[&str], inputs: &[&JointInput<'_>], p: usize, cols: Option<&[usize]>, out: Option<Bound<'py, PyAny>>, f: F) -> PyResult<Bound<'py, PyAny>>
 where
-    F: Fn(&Model, &mut RegressorWork, usize, &mut [f64]) -> robodyn::Result<()> + Sync,
+    F: Fn(&Model, &mut RegressorWork, usize, &[&[f64]], Option<&[usize]>, &mut [f64]) -> robodyn::Result<()> + Sync,
 {
     let rows = inputs[0].rows;
     for (name, i) in names.iter().zip(inputs).skip(1) {
@@ -79,46 +83,32 @@ where
     }
     let n = model.nv();
     let pc = cols.map_or(p, |c| c.len());
-    let dims: Vec<usize> = rows.into_iter().chain([n, pc]).collect();
-    let (out, o) = new_raw(py, &dims)?;
-    // one state's (n, p) block into `ok` (n, pc), through a scratch block when selecting columns
-    let one = |work: &mut RegressorWork, scratch: &mut Vec<f64>, k: usize, ok: &mut [f64]| -> robodyn::Result<()> {
-        match cols {
-            None => f(model, work, k, ok),
-            Some(c) => {
-                scratch.resize(n * p, 0.0);
-                f(model, work, k, scratch)?;
-                for i in 0..n {
-                    for (o, &j) in ok[i * pc..(i + 1) * pc].iter_mut().zip(c) {
-                        *o = scratch[i * p + j];
-                    }
-                }
-                Ok(())
-            }
+    let ins: Vec<Option<&JointInput<'_>>> = inputs.iter().map(|&i| Some(i)).collect();
+    let (obj, o) = output(py, out, rows, &[n, pc], &ins)?;
+    // the states r0..r0 + m of every input
+    let states = |r0: usize, m: usize| -> [&[f64]; 4] {
+        let mut a: [&[f64]; 4] = [&[]; 4];
+        for (s, x) in a.iter_mut().zip(inputs) {
+            *s = &x.data[r0 * n..(r0 + m) * n];
         }
+        a
     };
-    {
-        match rows {
-            None => one(&mut RegressorWork::new(model), &mut Vec::new(), 0, o).map_err(err)?,
-            Some(_) if n * pc == 0 => {}
-            Some(_) => py
-                .detach(|| {
-                    o.par_chunks_mut(n * pc)
-                        .enumerate()
-                        .with_min_len(32)
-                        .try_for_each_init(|| (RegressorWork::new(model), Vec::new()), |(work, scratch), (k, ok)| one(work, scratch, k, ok))
-                })
-                .map_err(err)?,
-        }
+    match rows {
+        None => f(model, &mut RegressorWork::new(model), 1, &states(0, 1), cols, o).map_err(err)?,
+        Some(_) if n * pc == 0 => {}
+        Some(_) => py
+            .detach(|| {
+                o.par_chunks_mut(CHUNK * n * pc).enumerate().try_for_each_init(
+                    || RegressorWork::new(model),
+                    |work, (c, ok)| {
+                        let m = ok.len() / (n * pc);
+                        f(model, work, m, &states(c * CHUNK, m), cols, ok)
+                    },
+                )
+            })
+            .map_err(err)?,
     }
-    Ok(out)
-}
-
-fn row<'a>(x: &'a JointInput<'_>, n: usize, k: usize) -> &'a [f64] {
-    match x.rows {
-        None => &x.data,
-        Some(_) => &x.data[k * n..(k + 1) * n],
-    }
+    Ok(obj)
 }
 
 #[pymethods]
@@ -134,7 +124,8 @@ impl PyModel {
     /// columns [qd > 0], [qd < 0] for ``coulomb="asymmetric"``; default: the robot's own law),
     /// offset ``Fo`` (n); then with ``armature`` ``Ia`` (n). ``gravity``: (3,) in the base frame.
     /// ``columns``: a list of column indices to return only those (e.g. the base parameters'),
-    /// without making the full (N, n, p) array.
+    /// without making the full (N, n, p) array. ``out``: a C-ordered float64 array of the answer's
+    /// shape to write into (returned), instead of a new one.
     ///
     /// >>> import numpy as np, robodyn as rd
     /// >>> r = rd.models.planar2r()
@@ -147,11 +138,11 @@ impl PyModel {
     /// True
     /// >>> r.regressor(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((5, 2)), friction=False, armature=False).shape
     /// (5, 2, 20)
-    #[pyo3(signature = (q, qd, qdd, friction=true, armature=true, gravity=None, coulomb=None, columns=None))]
+    #[pyo3(signature = (q, qd, qdd, friction=true, armature=true, gravity=None, coulomb=None, columns=None, out=None))]
     #[allow(clippy::too_many_arguments)]
     fn regressor<'py>(
         &self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, qdd: &Bound<'py, PyAny>, friction: bool, armature: bool,
-        gravity: Option<&Bound<'py, PyAny>>, coulomb: Option<&Bound<'py, PyAny>>, columns: Option<Vec<usize>>,
+        gravity: Option<&Bound<'py, PyAny>>, coulomb: Option<&Bound<'py, PyAny>>, columns: Option<Vec<usize>>, out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model_ref = self.model()?;
         let model: &Model = &model_ref;
@@ -159,7 +150,7 @@ impl PyModel {
         let opts = options(model, gravity, friction, armature, coulomb)?;
         let p = param_count(n, &opts);
         // one state given as float64 vectors: read in place, no conversion
-        if columns.is_none() {
+        if columns.is_none() && out.is_none() {
             if let (Some(a), Some(b), Some(c)) = (fast_vector(q, n), fast_vector(qd, n), fast_vector(qdd, n)) {
                 let (out, o) = new_raw(py, &[n, p])?;
                 WORK.with(|cell| {
@@ -175,7 +166,7 @@ impl PyModel {
         }
         let (aq, aqd, aqdd) = (as_array(q, "q")?, as_array(qd, "qd")?, as_array(qdd, "qdd")?);
         let (qi, qdi, qddi) = (read_joint_input(&aq, "q", model)?, read_joint_input(&aqd, "qd", model)?, read_joint_input(&aqdd, "qdd", model)?);
-        run(py, model, &["q", "qd", "qdd"], &[&qi, &qdi, &qddi], p, columns.as_deref(), |m, w, k, o| regressor(m, w, row(&qi, n, k), row(&qdi, n, k), row(&qddi, n, k), &opts, o))
+        run(py, model, &["q", "qd", "qdd"], &[&qi, &qdi, &qddi], p, columns.as_deref(), out, |m, w, rows, x, cols, o| regressor_rows(m, w, rows, x[0], x[1], x[2], &opts, cols, o))
     }
 
     /// Slotine–Li regressor Y(q, qd, qd_r, qdd_r) for adaptive control:
@@ -183,7 +174,7 @@ impl PyModel {
     /// @ qd_r + gravity_torques(q)`` (Niemeyer–Slotine recursion; C is the Christoffel-symbol
     /// matrix of :meth:`coriolis_matrix`). Same columns and shapes as :meth:`regressor`; friction
     /// columns (off by default) are evaluated at qd_r. With qd_r = qd, qdd_r = qdd it is the
-    /// Newton–Euler regressor.
+    /// Newton–Euler regressor. ``out``: an array of the answer's shape to write into.
     ///
     /// >>> import numpy as np, robodyn as rd
     /// >>> r = rd.models.planar2r()
@@ -192,11 +183,11 @@ impl PyModel {
     /// >>> want = r.mass_matrix(q) @ qddr + r.coriolis_matrix(q, qd) @ qdr + r.gravity_torques(q)
     /// >>> bool(np.allclose(Y @ r.dynamic_parameters(armature=True), want))
     /// True
-    #[pyo3(signature = (q, qd, qd_r, qdd_r, friction=false, armature=true, gravity=None, coulomb=None))]
+    #[pyo3(signature = (q, qd, qd_r, qdd_r, friction=false, armature=true, gravity=None, coulomb=None, out=None))]
     #[allow(clippy::too_many_arguments)]
     fn regressor_slotine_li<'py>(
         &self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, qd_r: &Bound<'py, PyAny>, qdd_r: &Bound<'py, PyAny>, friction: bool, armature: bool,
-        gravity: Option<&Bound<'py, PyAny>>, coulomb: Option<&Bound<'py, PyAny>>,
+        gravity: Option<&Bound<'py, PyAny>>, coulomb: Option<&Bound<'py, PyAny>>, out: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let model_ref = self.model()?;
         let model: &Model = &model_ref;
@@ -206,9 +197,7 @@ impl PyModel {
         let names = ["q", "qd", "qd_r", "qdd_r"];
         let ins = [read_joint_input(&arrs[0], names[0], model)?, read_joint_input(&arrs[1], names[1], model)?, read_joint_input(&arrs[2], names[2], model)?, read_joint_input(&arrs[3], names[3], model)?];
         let p = param_count(n, &opts);
-        run(py, model, &names, &[&ins[0], &ins[1], &ins[2], &ins[3]], p, None, |m, w, k, o| {
-            regressor_slotine_li(m, w, row(&ins[0], n, k), row(&ins[1], n, k), row(&ins[2], n, k), row(&ins[3], n, k), &opts, o)
-        })
+        run(py, model, &names, &[&ins[0], &ins[1], &ins[2], &ins[3]], p, None, out, |m, w, rows, x, cols, o| regressor_slotine_li_rows(m, w, rows, x[0], x[1], x[2], x[3], &opts, cols, o))
     }
 
     /// the (p - 10 n,) friction and armature parameters of the regressor's columns with these

@@ -10,9 +10,10 @@
 //!   (`Fc+` for qd > 0, `Fc-` for qd < 0, the torque values themselves, as the Robotics
 //!   Toolbox's `Tc`);
 //! - with armature: `Ia` (n), multiplying qdd.
+mod chain;
 pub mod regressor;
 
-pub use regressor::{param_count, regressor, regressor_slotine_li, standard_parameters, CoulombLaw, RegressorOptions, RegressorWork};
+pub use regressor::{param_count, regressor, regressor_rows, regressor_slotine_li, regressor_slotine_li_rows, standard_parameters, CoulombLaw, RegressorOptions, RegressorWork};
 
 #[cfg(test)]
 mod tests;

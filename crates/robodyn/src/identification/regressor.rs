@@ -14,10 +14,15 @@
 //! One generic pass serves both (`fill`); the per-body 6x10 blocks are columns of spatial forces
 //! (the six inertia columns pure moments), dotted with each ancestor's joint axis taken into the
 //! link frame.
+//! On a revolute-z chain (`model::rz_chain`: every revolute DH arm) `chain.rs` runs instead: one
+//! kernel generic over the lane type, `f64` for one state and `Lanes<W>` for W states of a
+//! batch (`regressor_rows`, `regressor_slotine_li_rows`), equal to `fill` to rounding.
 //! No allocation per call: the buffers live in a `RegressorWork` made once per model.
 use crate::error::{Error, Result};
 use crate::math::{sin_cos, Mat3, Se3, Vec3};
 use crate::model::{AxisKind, Joint, JointType, Model};
+use crate::identification::chain::{chain_k, GroupIo};
+use crate::simd::Lanes;
 use crate::spatial::{add_s, add_v_cross_s, cross, gravity_in_frame0, joint_pose, motion_to_child, motion_to_parent, mv, s_times, Force, Motion};
 
 /// how the Coulomb friction columns depend on the joint velocity w
@@ -69,6 +74,8 @@ pub struct RegressorWork {
     v: Vec<Motion>,
     u: Vec<Motion>,
     a: Vec<Motion>,
+    /// a group's full blocks when only some columns are returned
+    scratch: Vec<f64>,
 }
 
 impl RegressorWork {
@@ -81,7 +88,7 @@ impl RegressorWork {
     }
     pub fn new(model: &Model) -> RegressorWork {
         let n = model.nv();
-        RegressorWork { x0: vec![Se3::identity(); n], s0: vec![Motion::zero(); n], v: vec![Motion::zero(); n], u: vec![Motion::zero(); n], a: vec![Motion::zero(); n] }
+        RegressorWork { x0: vec![Se3::identity(); n], s0: vec![Motion::zero(); n], v: vec![Motion::zero(); n], u: vec![Motion::zero(); n], a: vec![Motion::zero(); n], scratch: Vec::new() }
     }
 }
 
@@ -217,20 +224,17 @@ impl Step<'_> {
     }
 }
 
-fn check_len(what: &str, x: &[f64], n: usize) -> Result<()> {
-    if x.len() != n {
-        return Err(Error::Dimension { what: what.into(), expected: format!("{n} values"), got: format!("{} values", x.len()) });
-    }
-    Ok(())
-}
-
-/// the inputs' and the output's lengths
-fn check_sizes(n: usize, p: usize, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], out: &[f64]) -> Result<()> {
+/// the inputs' and the output's lengths for m states: m rows of n values, m blocks (n, p)
+#[allow(clippy::too_many_arguments)]
+fn check_sizes(n: usize, p: usize, m: usize, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], out: &[f64]) -> Result<()> {
+    let rows = |k: usize| if m == 1 { format!("{k} values") } else { format!("{m} x {k} values") };
     for (what, x) in [("q", q), ("qd", qd), ("qd_r", qd_r), ("qdd_r", qdd_r)] {
-        check_len(what, x, n)?;
+        if x.len() != m * n {
+            return Err(Error::Dimension { what: what.into(), expected: rows(n), got: format!("{} values", x.len()) });
+        }
     }
-    if out.len() != n * p {
-        return Err(Error::Dimension { what: "regressor output".into(), expected: format!("{} values (n = {n}, p = {p})", n * p), got: format!("{} values", out.len()) });
+    if out.len() != m * n * p {
+        return Err(Error::Dimension { what: "regressor output".into(), expected: format!("{} values (m = {m}, n = {n}, p = {p})", m * n * p), got: format!("{} values", out.len()) });
     }
     Ok(())
 }
@@ -243,7 +247,9 @@ fn check_sizes(n: usize, p: usize, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &
 pub(super) fn fill<const W: usize, const F: bool, const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) {
     let n = model.nv();
     let p = param_count(n, opts);
-    out.fill(0.0);
+    for row in out.chunks_mut(p) {
+        row[..10 * n].fill(0.0);
+    }
     let g0 = gravity_in_frame0(&model.base, &opts.gravity);
     let a_root = Motion { w: Vec3::zeros(), v: -g0 };
     // forward pass: v_i = X_i v_p + s qd_i, u_i = X_i u_p + s qd_r,i,
@@ -285,46 +291,111 @@ pub(super) fn fill<const W: usize, const F: bool, const SL: bool>(model: &Model,
             project(&motion_to_child(&x0, &work.s0[k]), &blk, &mut out[k * p + 10 * i..k * p + 10 * i + 10]);
         }
     }
-    // friction Fv w, Coulomb, offset Fo (w = qd_r), then armature Ia qdd_r: diagonal columns
-    let mut off = 10 * n;
-    if let Some(law) = opts.friction {
-        for i in 0..n {
+    extra_columns(n, p, opts, qd_r, qdd_r, out);
+}
+
+/// the friction and armature columns of the n rows of one state's block (each entry written:
+/// friction Fv w, Coulomb, offset Fo with w = qd_r, then armature Ia qdd_r, on the diagonals)
+pub(super) fn extra_columns(n: usize, p: usize, opts: &RegressorOptions, qd_r: &[f64], qdd_r: &[f64], out: &mut [f64]) {
+    for i in 0..n {
+        let row = &mut out[i * p + 10 * n..(i + 1) * p];
+        row.fill(0.0);
+        let mut off = 0;
+        if let Some(law) = opts.friction {
             let w = qd_r[i];
-            let row = &mut out[i * p..(i + 1) * p];
-            row[off + i] = w;
+            row[i] = w;
             match law {
-                CoulombLaw::Sign => row[off + n + i] = sign(w),
-                CoulombLaw::Smooth(eps) => row[off + n + i] = (w / eps).tanh(),
+                CoulombLaw::Sign => row[n + i] = sign(w),
+                CoulombLaw::Smooth(eps) => row[n + i] = (w / eps).tanh(),
                 CoulombLaw::Asymmetric => {
-                    row[off + n + i] = if w > 0.0 { 1.0 } else { 0.0 };
-                    row[off + 2 * n + i] = if w < 0.0 { 1.0 } else { 0.0 };
+                    row[n + i] = if w > 0.0 { 1.0 } else { 0.0 };
+                    row[2 * n + i] = if w < 0.0 { 1.0 } else { 0.0 };
+                }
+            }
+            off = if law == CoulombLaw::Asymmetric { 4 * n } else { 3 * n };
+            row[off - n + i] = 1.0;
+        }
+        if opts.armature {
+            row[off + i] = qdd_r[i];
+        }
+    }
+}
+
+/// the rows of a batch: Y for m states (rows of n values of q, qd, qd_r, qdd_r, row-major) into
+/// `out`, m blocks (n, pc) with pc = p or the number of selected `cols`; on a revolute-z chain
+/// W states at a time in lanes through `chain_k` and the last m mod W rows through its `f64`
+/// instance, on any other model `fill` row by row
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn rows_k<const W: usize, const F: bool, const SL: bool>(
+    model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, cols: Option<&[usize]>, out: &mut [f64],
+) {
+    let n = model.nv();
+    let (p, m) = (param_count(n, opts), q.len().checked_div(n).unwrap_or(0));
+    let pc = cols.map_or(p, |c| c.len());
+    let chain = model.rz_chain();
+    let g0 = gravity_in_frame0(&model.base_xz, &opts.gravity);
+    let mut scratch = std::mem::take(&mut work.scratch);
+    let mut r0 = 0;
+    while r0 < m {
+        // a group of W rows in lanes, or one row
+        let g = if chain.is_some() && m - r0 >= W { W } else { 1 };
+        let rows = r0 * n..(r0 + g) * n;
+        let dst: &mut [f64] = match cols {
+            Some(_) => {
+                scratch.resize(g * n * p, 0.0);
+                &mut scratch[..g * n * p]
+            }
+            None => &mut out[r0 * n * p..(r0 + g) * n * p],
+        };
+        match chain {
+            Some(ch) => {
+                let mut io = GroupIo { q: &q[rows.clone()], qd: &qd[rows.clone()], qd_r: &qd_r[rows.clone()], qdd_r: &qdd_r[rows.clone()], theta: &ch.theta, p, out: dst };
+                if g == W {
+                    chain_k::<Lanes<W>, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
+                } else {
+                    chain_k::<f64, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
+                }
+                for k in 0..g {
+                    extra_columns(n, p, opts, &qd_r[(r0 + k) * n..(r0 + k + 1) * n], &qdd_r[(r0 + k) * n..(r0 + k + 1) * n], &mut io.out[k * n * p..(k + 1) * n * p]);
+                }
+            }
+            None => fill::<W, F, SL>(model, work, &q[rows.clone()], &qd[rows.clone()], &qd_r[rows.clone()], &qdd_r[rows], opts, dst),
+        }
+        // the selected columns of the group's rows
+        if let Some(c) = cols {
+            for (o, full) in out[r0 * n * pc..(r0 + g) * n * pc].chunks_mut(pc).zip(scratch.chunks(p)) {
+                for (x, &j) in o.iter_mut().zip(c) {
+                    *x = full[j];
                 }
             }
         }
-        let fo = off + if law == CoulombLaw::Asymmetric { 3 * n } else { 2 * n };
-        for i in 0..n {
-            out[i * p + fo + i] = 1.0;
-        }
-        off = fo + n;
+        r0 += g;
     }
-    if opts.armature {
-        for i in 0..n {
-            out[i * p + off + i] = qdd_r[i];
-        }
-    }
+    work.scratch = scratch;
 }
 
 crate::simd::dispatch! {
-    /// `fill` in an AVX2 build where the CPU has it (W and F unused: scalar code the build vectorises)
-    fn fill_cpu<const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) = fill::<SL>,
-        max = crate::simd::Level::Avx2
+    /// `rows_k` compiled for the best vector extension the CPU has (8 states per AVX-512
+    /// register, 4 per AVX2 register)
+    fn rows_cpu<const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, cols: Option<&[usize]>, out: &mut [f64]) = rows_k::<SL>
 }
 
-/// check the sizes, then the pass
+/// check the sizes (`m` rows of n values per input, m blocks of (n, pc) out, columns in range),
+/// then the pass
 #[allow(clippy::too_many_arguments)]
-fn run<const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) -> Result<()> {
-    check_sizes(model.nv(), param_count(model.nv(), opts), q, qd, qd_r, qdd_r, out)?;
-    fill_cpu::<SL>(model, work, q, qd, qd_r, qdd_r, opts, out);
+fn run<const SL: bool>(model: &Model, work: &mut RegressorWork, m: usize, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, cols: Option<&[usize]>, out: &mut [f64]) -> Result<()> {
+    let n = model.nv();
+    let p = param_count(n, opts);
+    if let Some(&bad) = cols.and_then(|c| c.iter().find(|&&k| k >= p)) {
+        return Err(Error::Dimension { what: "regressor columns".into(), expected: format!("indices below p = {p}"), got: format!("index {bad}") });
+    }
+    let pc = cols.map_or(p, |c| c.len());
+    check_sizes(n, pc, m, q, qd, qd_r, qdd_r, out)?;
+    if work.len() != n {
+        return Err(Error::Dimension { what: "regressor work buffers".into(), expected: format!("buffers for {n} joints"), got: format!("buffers for {} joints", work.len()) });
+    }
+    rows_cpu::<SL>(model, work, q, qd, qd_r, qdd_r, opts, cols, out);
     Ok(())
 }
 
@@ -361,7 +432,15 @@ fn sign(w: f64) -> f64 {
 /// assert!((tau - 9.81).abs() < 1e-12);
 /// ```
 pub fn regressor(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RegressorOptions, out: &mut [f64]) -> Result<()> {
-    run::<false>(model, work, q, qd, qd, qdd, opts, out)
+    run::<false>(model, work, 1, q, qd, qd, qdd, opts, None, out)
+}
+
+/// The Newton–Euler regressor of m states: rows of `q`, `qd`, `qdd` (m x n, row-major) into
+/// `out`, m blocks (n, pc) row-major, with pc = p or, given `cols`, those columns in that order;
+/// on a revolute-z chain several states at once, one per SIMD lane.
+#[allow(clippy::too_many_arguments)]
+pub fn regressor_rows(model: &Model, work: &mut RegressorWork, m: usize, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RegressorOptions, cols: Option<&[usize]>, out: &mut [f64]) -> Result<()> {
+    run::<false>(model, work, m, q, qd, qd, qdd, opts, cols, out)
 }
 
 /// The Slotine–Li regressor Y(q, qd, qd_r, qdd_r) into `out`, row-major (n, p):
@@ -369,7 +448,13 @@ pub fn regressor(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64],
 /// when switched on), with C the Christoffel-symbol Coriolis matrix of `coriolis_matrix`.
 #[allow(clippy::too_many_arguments)]
 pub fn regressor_slotine_li(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) -> Result<()> {
-    run::<true>(model, work, q, qd, qd_r, qdd_r, opts, out)
+    run::<true>(model, work, 1, q, qd, qd_r, qdd_r, opts, None, out)
+}
+
+/// The Slotine–Li regressor of m states (rows as in `regressor_rows`).
+#[allow(clippy::too_many_arguments)]
+pub fn regressor_slotine_li_rows(model: &Model, work: &mut RegressorWork, m: usize, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, cols: Option<&[usize]>, out: &mut [f64]) -> Result<()> {
+    run::<true>(model, work, m, q, qd, qd_r, qdd_r, opts, cols, out)
 }
 
 

@@ -136,3 +136,72 @@ fn the_simd_build_equals_the_portable_pass() {
         assert!(fast.iter().zip(&portable).all(|(a, b)| (a - b).abs() <= 1e-12 * scale), "{}: Slotine–Li", model.name);
     }
 }
+
+/// the revolute chains of `models()` on the chain kernels (modified-DH body frames, frame_post
+/// to the link frames, theta offsets)
+fn chain_models() -> Vec<crate::model::Model> {
+    let out: Vec<_> = models().into_iter().filter(|m| m.is_chain && m.joints.iter().all(|j| j.jtype == crate::model::JointType::Revolute)).map(crate::model::canonical::on_fast_kernels).collect();
+    assert!(out.len() >= 4 && out.iter().all(|m| m.rz_chain().is_some()), "the revolute chains must run on the chain kernel");
+    assert!(out.iter().any(|m| m.joints.iter().any(|j| j.frame_post != crate::math::Se3::identity())), "a chain with link frames off the body frames");
+    out
+}
+
+#[test]
+fn the_chain_kernel_in_lanes_equals_the_general_pass() {
+    // m = 2 groups of 8 lanes + 3 rows: lanes (4 or 8 per register) and the f64 instance, both
+    // forms, every friction law, armature, and a column selection
+    let laws = [None, Some(CoulombLaw::Sign), Some(CoulombLaw::Asymmetric), Some(CoulombLaw::Smooth(0.05))];
+    for model in chain_models() {
+        let n = model.nv();
+        let mut work = RegressorWork::new(&model);
+        let mut rng = Rng::new(17);
+        let m = 19;
+        let (q, qd, qd_r, qdd_r) = (rvec(&mut rng, m * n, 3.0), rvec(&mut rng, m * n, 2.0), rvec(&mut rng, m * n, 2.0), rvec(&mut rng, m * n, 3.0));
+        for (t, law) in laws.iter().enumerate() {
+            let opts = RegressorOptions { gravity: Vec3::new(0.4, -1.0, -9.81), friction: *law, armature: t % 2 == 1 };
+            let p = param_count(n, &opts);
+            for sl in [false, true] {
+                let mut fast = vec![f64::NAN; m * n * p];
+                if sl {
+                    regressor_slotine_li_rows(&model, &mut work, m, &q, &qd, &qd_r, &qdd_r, &opts, None, &mut fast).unwrap();
+                } else {
+                    regressor_rows(&model, &mut work, m, &q, &qd, &qdd_r, &opts, None, &mut fast).unwrap();
+                }
+                let mut want = vec![f64::NAN; m * n * p];
+                for k in 0..m {
+                    let r = k * n..(k + 1) * n;
+                    let o = &mut want[k * n * p..(k + 1) * n * p];
+                    if sl {
+                        fill::<4, false, true>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd_r[r.clone()], &qdd_r[r], &opts, o);
+                    } else {
+                        fill::<4, false, false>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd[r.clone()], &qdd_r[r], &opts, o);
+                    }
+                }
+                let scale = want.iter().fold(1.0f64, |s, x| s.max(x.abs()));
+                let worst = fast.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                assert!(worst <= 1e-12 * scale, "{} sl={sl} {law:?}: {worst:e} (scale {scale})", model.name);
+                // the single-state call is the f64 instance
+                let mut one = vec![f64::NAN; n * p];
+                if sl {
+                    regressor_slotine_li(&model, &mut work, &q[..n], &qd[..n], &qd_r[..n], &qdd_r[..n], &opts, &mut one).unwrap();
+                } else {
+                    regressor(&model, &mut work, &q[..n], &qd[..n], &qdd_r[..n], &opts, &mut one).unwrap();
+                }
+                assert!(one.iter().zip(&want).all(|(a, b)| (a - b).abs() <= 1e-12 * scale), "{} single", model.name);
+                // and state 0 of a lane group is the same to the last bit
+                assert!(one == fast[..n * p], "{} sl={sl}: lanes vs f64 instance", model.name);
+            }
+            // a column selection: those columns of the full rows, in the order given
+            let cols: Vec<usize> = (0..p).rev().step_by(3).collect();
+            let mut full = vec![0.0; m * n * p];
+            let mut sel = vec![f64::NAN; m * n * cols.len()];
+            regressor_rows(&model, &mut work, m, &q, &qd, &qdd_r, &opts, None, &mut full).unwrap();
+            regressor_rows(&model, &mut work, m, &q, &qd, &qdd_r, &opts, Some(&cols), &mut sel).unwrap();
+            for (row, srow) in full.chunks(p).zip(sel.chunks(cols.len())) {
+                assert!(cols.iter().zip(srow).all(|(&c, x)| *x == row[c]), "{}: columns", model.name);
+            }
+            assert!(regressor_rows(&model, &mut work, m, &q, &qd, &qdd_r, &opts, Some(&[p]), &mut sel[..m * n]).is_err());
+            assert!(regressor_rows(&model, &mut work, m, &q[n..], &qd, &qdd_r, &opts, None, &mut full).is_err());
+        }
+    }
+}
