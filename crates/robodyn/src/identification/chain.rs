@@ -75,10 +75,13 @@ pub(crate) trait Pack: Ln {
     const LANES: usize;
     /// element i of the group's rows of `x` (row stride `stride`)
     fn load(x: &[f64], stride: usize, i: usize) -> Self;
-    /// lane k into `out[k * stride + idx]`
+    /// lane k into `out[k * stride + idx]`; the caller guarantees idx < stride and
+    /// out.len() >= LANES * stride (`chain_k` checks the length once, its indices are k p + c
+    /// with k < n, c < p)
     fn store(self, out: &mut [f64], stride: usize, idx: usize);
-    /// (sin, cos) per lane
-    fn sin_cos_f<const F: bool>(self) -> (Self, Self);
+    /// (sin, cos) per lane, as `sin_cos_lanes_f::<W, F>` computes them (the one-state instance
+    /// the same roundings as a state of a W-lane group)
+    fn sin_cos_f<const W: usize, const F: bool>(self) -> (Self, Self);
 }
 
 impl Pack for f64 {
@@ -88,16 +91,14 @@ impl Pack for f64 {
         x[i]
     }
     #[inline(always)]
-    fn store(self, out: &mut [f64], _: usize, idx: usize) {
-        out[idx] = self;
+    fn store(self, out: &mut [f64], stride: usize, idx: usize) {
+        debug_assert!(idx < stride && out.len() >= stride);
+        // SAFETY: idx < stride <= out.len() (the caller's guarantee, checked once by chain_k)
+        unsafe { *out.get_unchecked_mut(idx) = self };
     }
     #[inline(always)]
-    fn sin_cos_f<const F: bool>(self) -> (f64, f64) {
-        // the lanes' kernel on one lane (the same roundings as a state of a batch), libm beyond
-        if self.abs() >= 1e5 || self.is_nan() {
-            return self.sin_cos();
-        }
-        let (s, c) = sin_cos_lanes_f::<1, F>([self]);
+    fn sin_cos_f<const W: usize, const F: bool>(self) -> (f64, f64) {
+        let (s, c) = sin_cos_lanes_f::<W, F>([self; W]);
         (s[0], c[0])
     }
 }
@@ -110,14 +111,14 @@ impl<const N: usize> Pack for Lanes<N> {
     }
     #[inline(always)]
     fn store(self, out: &mut [f64], stride: usize, idx: usize) {
-        assert!(idx < stride && out.len() >= N * stride);
+        debug_assert!(idx < stride && out.len() >= N * stride);
         for k in 0..N {
-            // SAFETY: k * stride + idx < N * stride <= out.len() (asserted above)
+            // SAFETY: k * stride + idx < N * stride <= out.len() (the caller's guarantee)
             unsafe { *out.get_unchecked_mut(k * stride + idx) = self.0[k] };
         }
     }
     #[inline(always)]
-    fn sin_cos_f<const F: bool>(self) -> (Self, Self) {
+    fn sin_cos_f<const W: usize, const F: bool>(self) -> (Self, Self) {
         self.sin_cos::<F>()
     }
 }
@@ -135,14 +136,16 @@ pub(crate) struct GroupIo<'a> {
     pub(crate) out: &'a mut [f64],
 }
 
-/// the rigid-body block of the regressor for the group of states in `io` (lanes of `T`)
+/// the rigid-body block of the regressor for the group of states in `io` (lanes of `T`; W: the
+/// lane count of the build, whose sin/cos roundings the one-state instance repeats)
 #[inline(always)]
-pub(crate) fn chain_k<T: Pack, const F: bool, const SL: bool>(links: &[RzLink], joints: &[Joint], g0: [f64; 3], io: &mut GroupIo<'_>) {
+pub(crate) fn chain_k<T: Pack, const W: usize, const F: bool, const SL: bool>(links: &[RzLink], joints: &[Joint], g0: [f64; 3], io: &mut GroupIo<'_>) {
     let n = links.len();
     assert!(n <= MAX_DOF && joints.len() == n);
     let zero = T::splat(0.0);
     // row k carries no column of the bodies before k: zeros, written once per state
     let (p, stride) = (io.p, n * io.p);
+    assert!(p >= 10 * n && io.out.len() >= T::LANES * stride, "the group's (n, p) blocks");
     for blk in io.out[..T::LANES * stride].chunks_mut(stride) {
         for k in 1..n {
             blk[k * p..k * p + 10 * k].fill(0.0);
@@ -158,7 +161,7 @@ pub(crate) fn chain_k<T: Pack, const F: bool, const SL: bool>(links: &[RzLink], 
         if let Some(&t) = io.theta.get(i) {
             qi = qi + T::splat(t);
         }
-        let (s, c) = qi.sin_cos_f::<F>();
+        let (s, c) = qi.sin_cos_f::<W, F>();
         cs[i] = (c, s);
         let (ca, sa) = (T::splat(l.ca), T::splat(l.sa));
         let lp: V3<T> = V3::splat(&l.p);

@@ -352,9 +352,9 @@ fn rows_k<const W: usize, const F: bool, const SL: bool>(
             Some(ch) => {
                 let mut io = GroupIo { q: &q[rows.clone()], qd: &qd[rows.clone()], qd_r: &qd_r[rows.clone()], qdd_r: &qdd_r[rows.clone()], theta: &ch.theta, p, out: dst };
                 if g == W {
-                    chain_k::<Lanes<W>, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
+                    chain_k::<Lanes<W>, W, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
                 } else {
-                    chain_k::<f64, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
+                    chain_k::<f64, W, F, SL>(&ch.links, &model.joints, [g0.x, g0.y, g0.z], &mut io);
                 }
                 for k in 0..g {
                     extra_columns(n, p, opts, &qd_r[(r0 + k) * n..(r0 + k + 1) * n], &qdd_r[(r0 + k) * n..(r0 + k + 1) * n], &mut io.out[k * n * p..(k + 1) * n * p]);
