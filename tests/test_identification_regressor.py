@@ -124,3 +124,39 @@ def test_columns_selection_and_alternating_models():
         for r in (a, b):
             x = np.full(r.dof, 0.3)
             np.testing.assert_allclose(r.regressor(x, x, x) @ r.dynamic_parameters(True, True), r.inverse_dynamics(x, x, x), atol=1e-10)
+
+
+@pytest.mark.parametrize("name", ["puma560", "panda", "ur5", "puma560_modified"])
+def test_batched_lanes_equal_single_states_and_out(name):
+    # 133 states: two full chunks of 64 and 5 rows, so lane groups and the one-state instance of
+    # the chain kernel both run; each state of the batch is the single call to the last bit
+    r = rd.models.get(name)
+    rng = np.random.default_rng(11)
+    q, qd, qdd = random_state(r, rng, 133)
+    qd_r = rng.uniform(-1, 1, qd.shape)
+    Y = r.regressor(q, qd, qdd)
+    np.testing.assert_array_equal(Y, np.stack([r.regressor(a, b, c) for a, b, c in zip(q, qd, qdd)]))
+    S = r.regressor_slotine_li(q, qd, qd_r, qdd, friction=True)
+    np.testing.assert_array_equal(S[-1], r.regressor_slotine_li(q[-1], qd[-1], qd_r[-1], qdd[-1], friction=True))
+    pi = r.dynamic_parameters(friction=True, armature=True)
+    assert _relerr(Y @ pi, r.inverse_dynamics(q, qd, qdd)) < 1e-10
+    # out=: written in place and returned, whatever it held before
+    out = np.full_like(Y, np.nan)
+    assert r.regressor(q, qd, qdd, out=out) is out
+    np.testing.assert_array_equal(out, Y)
+    out1 = np.full(Y.shape[1:], np.nan)
+    assert r.regressor(q[3], qd[3], qdd[3], out=out1) is out1
+    np.testing.assert_array_equal(out1, Y[3])
+    cols = [5, 0, Y.shape[2] - 1]
+    outc = np.empty((133, r.dof, 3))
+    np.testing.assert_array_equal(r.regressor(q, qd, qdd, columns=cols, out=outc), Y[:, :, cols])
+    outs = np.empty_like(S)
+    np.testing.assert_array_equal(r.regressor_slotine_li(q, qd, qd_r, qdd, friction=True, out=outs), S)
+    # a wrong out is a typed error naming it, never a silent copy
+    bad = {"shape": np.empty((133, r.dof, Y.shape[2] + 1)), "dtype": np.empty(Y.shape, dtype=np.float32),
+           "order": np.empty((133, r.dof, 2 * Y.shape[2]))[:, :, ::2], "read-only": np.empty(Y.shape)}
+    bad["read-only"].flags.writeable = False
+    for why, o in bad.items():
+        with pytest.raises(rd.ShapeError, match="out") as e:
+            r.regressor(q, qd, qdd, out=o)
+        assert e.value.what == "out", why
