@@ -3,6 +3,9 @@
 1. regressor per state from Python: robot.regressor (rigid columns) vs Pinocchio's
    computeJointTorqueRegressor on the same model (target <= 0.5x);
 2. batched regressor (one call on N states) vs a Python loop over Pinocchio (target >= 10x per state);
+   both write into a preallocated (N, n, p) array: ours with ``out=``, the loop with
+   ``out[k] = computeJointTorqueRegressor(...)`` (one copy per state, no list of arrays), so the
+   comparison leaves allocation out on both sides;
 3. the whole least-squares identification of the 20,544-sample Panda log (prepare + regressor +
    base reduction + LS), target < 1 s (skipped without ../shared).
 
@@ -57,7 +60,8 @@ def main(repeats: int = 5):
                      - r.inverse_dynamics(q, qd, qdd, friction=False, armature=False)).max()
         assert err < 1e-9, err
         single = lambda: r.regressor(q, qd, qdd, friction=False, armature=False)
-        batch = lambda: r.regressor(Q, QD, QDD, friction=False, armature=False)
+        out = np.empty((N, n, 10 * n))
+        batch = lambda: r.regressor(Q, QD, QDD, friction=False, armature=False, out=out)
         if pin is None:
             print(f"{name:<10} {per_call(single) * 1e6:10.2f} us {'-':>10} {'-':>24}   {once(batch) / N * 1e6:10.2f} us")
             continue
@@ -69,13 +73,22 @@ def main(repeats: int = 5):
         assert np.abs(Y @ pi_pin - tau_pin).max() < 1e-9
         assert np.abs(tau_pin - r.inverse_dynamics(q, qd, qdd, friction=False, armature=False)).max() < 1e-8
         theirs_single = lambda: pin.computeJointTorqueRegressor(pm, pd, q, qd, qdd)
-        theirs_loop = lambda: [pin.computeJointTorqueRegressor(pm, pd, a, b, c).copy() for a, b, c in zip(Q, QD, QDD)]
+        out_pin = np.empty((N, n, 10 * n))
+
+        def theirs_loop():
+            # the same preallocated output as ours (out=): one copy per state into it
+            for k in range(N):
+                out_pin[k] = pin.computeJointTorqueRegressor(pm, pd, Q[k], QD[k], QDD[k])
         t = {k: [] for k in ("ours", "theirs", "batched", "loop")}
         for _ in range(repeats):
             t["ours"].append(per_call(single))
             t["theirs"].append(per_call(theirs_single))
             t["batched"].append(once(batch) / N)
             t["loop"].append(once(theirs_loop) / N)
+        # the batch filled out: Y pi = tau in every state, and Pinocchio's Y pi too
+        tau_b = r.inverse_dynamics(Q, QD, QDD, friction=False, armature=False)
+        assert np.abs(out @ r.dynamic_parameters() - tau_b).max() < 1e-8
+        assert np.abs(out_pin @ pi_pin - tau_b).max() < 1e-8
         t = {k: np.array(v) for k, v in t.items()}
         med = {k: np.median(v) * 1e6 for k, v in t.items()}
         print(f"{name:<10} {med['ours']:10.2f} us {med['theirs']:7.2f} us {_spread(t['ours'] / t['theirs']):>24}   "
