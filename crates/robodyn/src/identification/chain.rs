@@ -3,7 +3,7 @@
 //! or W states side by side (`Lanes<W>`, one state per SIMD lane) for the batches.
 //!
 //! - forward, as the chain RNEA (`dynamics::kernels::rnea`, Featherstone 2008 Table 5.1) in the
-//!   body frames: v_i = X_i v_p + e_z qd_i, v_r,i = X_i v_r,p + e_z qd_r,i,
+//!   body frames: v_i = X_i v_p + e_z qd_i, w_r,i = R_i^T w_r,p + e_z qd_r,i,
 //!   a_i = X_i a_p + e_z qdd_r,i + v_i x e_z qd_r,i (a_root = -g);
 //! - each body's 10 columns in its link frame (`frame_post`), written out with the structural
 //!   zeros left out (Khalil & Dombre 2002 §9.4 / eq. 12.13): with d = dw, beta = dv + w x v and
@@ -153,7 +153,9 @@ pub(crate) fn chain_k<T: Pack, const W: usize, const F: bool, const SL: bool>(li
     }
     // (cos q, sin q) of every joint, for the backward transfers
     let mut cs = [(zero, zero); MAX_DOF];
-    let (mut w, mut v, mut wr, mut vr, mut dw) = (V3::<T>::zero(), V3::<T>::zero(), V3::<T>::zero(), V3::<T>::zero(), V3::<T>::zero());
+    // body velocity (w, v), reference angular velocity w_r (the reference linear velocity does
+    // not enter the columns), acceleration (dw, dv); the root's parent moves with a = -g
+    let (mut w, mut v, mut wr, mut dw) = (V3::<T>::zero(), V3::<T>::zero(), V3::<T>::zero(), V3::<T>::zero());
     let mut dv: V3<T> = V3::splat(&[-g0[0], -g0[1], -g0[2]]);
     for (i, l) in links.iter().enumerate() {
         // forward step: X = (Rx(alpha) Rz(q + theta), p) of body i in its parent
@@ -177,10 +179,8 @@ pub(crate) fn chain_k<T: Pack, const W: usize, const F: bool, const SL: bool>(li
         dv1.x = fm::<T, F>(v1.y, qd_r, dv1.x);
         dv1.y = fnm::<T, F>(v1.x, qd_r, dv1.y);
         if SL {
-            let mut w2 = rot_in::<T, F>(l.kind, ca, sa, c, s, wr);
-            vr = rot_in::<T, F>(l.kind, ca, sa, c, s, sub_cross::<T, F>(vr, lp, wr));
-            w2.z = w2.z + qd_r;
-            wr = w2;
+            wr = rot_in::<T, F>(l.kind, ca, sa, c, s, wr);
+            wr.z = wr.z + qd_r;
         }
         (w, v, dw, dv) = (w1, v1, dw1, dv1);
         // the motions in the link frame
