@@ -341,12 +341,16 @@ fn rows_k<const W: usize, const F: bool, const SL: bool>(
         // a group of W rows in lanes, or one row
         let g = if chain.is_some() && m - r0 >= W { W } else { 1 };
         let rows = r0 * n..(r0 + g) * n;
-        let dst: &mut [f64] = match cols {
-            Some(_) => {
-                scratch.resize(g * n * p, 0.0);
-                &mut scratch[..g * n * p]
-            }
-            None => &mut out[r0 * n * p..(r0 + g) * n * p],
+        // a lane group's full blocks into the scratch (a few kB, in L1 while the kernel writes
+        // them column by column, W states apart), then copied out in order: those scattered
+        // writes straight into a large output missed the cache on every line (0.46-0.74 instead
+        // of 0.2 us per state when the output was not in L3); one state straight into `out`
+        let staged = g > 1 || cols.is_some();
+        let dst: &mut [f64] = if staged {
+            scratch.resize(g * n * p, 0.0);
+            &mut scratch[..g * n * p]
+        } else {
+            &mut out[r0 * n * p..(r0 + 1) * n * p]
         };
         match chain {
             Some(ch) => {
@@ -362,11 +366,15 @@ fn rows_k<const W: usize, const F: bool, const SL: bool>(
             }
             None => fill::<W, F, SL>(model, work, &q[rows.clone()], &qd[rows.clone()], &qd_r[rows.clone()], &qdd_r[rows], opts, dst),
         }
-        // the selected columns of the group's rows
-        if let Some(c) = cols {
-            for (o, full) in out[r0 * n * pc..(r0 + g) * n * pc].chunks_mut(pc).zip(scratch.chunks(p)) {
-                for (x, &j) in o.iter_mut().zip(c) {
-                    *x = full[j];
+        // the group's rows, or their selected columns
+        match cols {
+            None if staged => out[r0 * n * p..(r0 + g) * n * p].copy_from_slice(&scratch[..g * n * p]),
+            None => {}
+            Some(c) => {
+                for (o, full) in out[r0 * n * pc..(r0 + g) * n * pc].chunks_mut(pc).zip(scratch.chunks(p)) {
+                    for (x, &j) in o.iter_mut().zip(c) {
+                        *x = full[j];
+                    }
                 }
             }
         }
