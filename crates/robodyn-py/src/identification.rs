@@ -138,6 +138,9 @@ impl PyModel {
     /// True
     /// >>> r.regressor(np.zeros((5, 2)), np.zeros((5, 2)), np.zeros((5, 2)), friction=False, armature=False).shape
     /// (5, 2, 20)
+    /// >>> out = np.empty((5, 2, 28))                # written in place, e.g. reused across calls
+    /// >>> r.regressor(np.zeros((5, 2)), np.ones((5, 2)), np.zeros((5, 2)), out=out) is out
+    /// True
     #[pyo3(signature = (q, qd, qdd, friction=true, armature=true, gravity=None, coulomb=None, columns=None, out=None))]
     #[allow(clippy::too_many_arguments)]
     fn regressor<'py>(
