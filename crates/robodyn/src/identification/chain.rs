@@ -6,7 +6,7 @@
 //!   body frames: v_i = X_i v_p + e_z qd_i, w_r,i = R_i^T w_r,p + e_z qd_r,i,
 //!   a_i = X_i a_p + e_z qdd_r,i + v_i x e_z qd_r,i (a_root = -g);
 //! - each body's 10 columns in its link frame (`frame_post`), written out with the structural
-//!   zeros left out (Khalil & Dombre 2002 §9.4 / eq. 12.13): with d = dw, beta = dv + w x v and
+//!   zeros left out (the Newton–Euler model linear in the parameters, Khalil & Dombre 2002 ch. 9 and 12): with d = dw, beta = dv + w x v and
 //!   P = w w^T (Newton–Euler), or the Slotine–Li polarisation d = dw - 1/2 w x w_r,
 //!   beta = dv + w_r x v, P = 1/2 (w w_r^T + w_r w^T), the inertia columns are the pure moments
 //!   E_c d + [w x E_c w] (P in place of w w^T), the first-moment columns (e_c x beta,
