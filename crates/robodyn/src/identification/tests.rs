@@ -137,13 +137,31 @@ fn the_simd_build_equals_the_portable_pass() {
     }
 }
 
-/// the revolute chains of `models()` on the chain kernels (modified-DH body frames, frame_post
+/// the revolute chains of `models()` and the built-in arms on the chain kernels (modified-DH body frames, frame_post
 /// to the link frames, theta offsets)
 fn chain_models() -> Vec<crate::model::Model> {
-    let out: Vec<_> = models().into_iter().filter(|m| m.is_chain && m.joints.iter().all(|j| j.jtype == crate::model::JointType::Revolute)).map(crate::model::canonical::on_fast_kernels).collect();
-    assert!(out.len() >= 4 && out.iter().all(|m| m.rz_chain().is_some()), "the revolute chains must run on the chain kernel");
+    let mut out: Vec<_> = models().into_iter().filter(|m| m.is_chain && m.joints.iter().all(|j| j.jtype == crate::model::JointType::Revolute)).map(crate::model::canonical::on_fast_kernels).collect();
+    out.extend(arms());
+    assert!(out.len() >= 7 && out.iter().all(|m| m.rz_chain().is_some()), "the revolute chains must run on the chain kernel");
     assert!(out.iter().any(|m| m.joints.iter().any(|j| j.frame_post != crate::math::Se3::identity())), "a chain with link frames off the body frames");
     out
+}
+
+/// the geometry of the built-in Puma 560 (standard DH), Panda (modified DH) and UR5 (standard DH),
+/// rows (a, alpha, d), with unit inertias (the regressor does not depend on them)
+fn arms() -> Vec<crate::model::Model> {
+    use crate::model::dh::{model_from_dh, Convention, DhLink};
+    let p = std::f64::consts::FRAC_PI_2;
+    let puma = [(0.0, p, 0.6718), (0.4318, 0.0, 0.0), (0.0203, -p, 0.15005), (0.0, p, 0.4318), (0.0, -p, 0.0), (0.0, 0.0, 0.0)];
+    let panda = [(0.0, 0.0, 0.333), (0.0, -p, 0.0), (0.0, p, 0.316), (0.0825, p, 0.0), (-0.0825, -p, 0.384), (0.0, p, 0.0), (0.088, p, 0.0)];
+    let ur5 = [(0.0, p, 0.089159), (-0.425, 0.0, 0.0), (-0.39225, 0.0, 0.0), (0.0, p, 0.10915), (0.0, -p, 0.09465), (0.0, 0.0, 0.0823)];
+    [("puma", &puma[..], Convention::Standard), ("panda", &panda[..], Convention::Modified), ("ur5", &ur5[..], Convention::Standard)]
+        .into_iter()
+        .map(|(name, rows, conv)| {
+            let links: Vec<DhLink> = rows.iter().map(|&(a, al, d)| DhLink::revolute(a, al, d, 0.0)).collect();
+            crate::model::canonical::on_fast_kernels(model_from_dh(name, &links, conv, crate::math::Se3::identity(), crate::math::Se3::identity()).unwrap())
+        })
+        .collect()
 }
 
 #[test]
