@@ -32,6 +32,7 @@ def mdh(spec, name, seed=0):
 # arms with the particular geometries the first-link rules are about (parallel, coaxial and
 # perpendicular axes, sliding along and across the first axis)
 SPECIAL = {
+    "planar 2R": [("R", 0, 0, 0, 0), ("R", 1.0, 0, 0, 0)],
     "scara RRPR": [("R", 0, 0, 0.4, 0), ("R", 0.4, 0, 0, 0), ("P", 0.3, 0, 0, 0), ("R", 0, 0, 0.1, 0)],
     "planar 3R": [("R", 0, 0, 0, 0), ("R", 1.0, 0, 0, 0), ("R", 0.8, 0, 0, 0)],
     "vertical planar 3R": [("R", 0, H, 0, 0), ("R", 1.0, 0, 0, 0), ("R", 0.8, 0, 0, 0)],
@@ -71,6 +72,13 @@ def assert_rules_agree(robot, gravity=None):
 def test_the_rules_give_the_published_counts_and_the_numerical_grouping(name, count):
     kb = assert_rules_agree(rd.models.get(name))
     assert kb.count == count
+
+
+@pytest.mark.parametrize("name, gravity, count", [("planar 2R", None, 4), ("planar 2R", [0.0, -9.81, 0.0], 6),
+                                                  ("planar 3R", None, 7), ("planar 3R", [0.0, -9.81, 0.0], 9)])
+def test_planar_arms_have_the_textbook_counts(name, gravity, count):
+    # gravity along the joint axes (z) or in the plane of the arm
+    assert assert_rules_agree(mdh(SPECIAL[name], name), gravity).count == count
 
 
 def test_panda_relations_read_as_the_rules():

@@ -25,8 +25,8 @@ fn neg_mul_add_if<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
 }
 
 /// sin and cos of N angles, branch-free: Cody–Waite reduction by pi/2 (round to nearest by the
-/// 1.5 * 2^52 trick, |x| < 2^50) and the fdlibm kernel polynomials, about 1 ulp for |x| < 1e5;
-/// `F`: fused multiply-adds (only in builds compiled with FMA)
+/// 1.5 * 2^52 trick) and the fdlibm kernel polynomials, about 1 ulp for |x| < 1e5, libm's for the
+/// lanes beyond (and NaN); `F`: fused multiply-adds (only in builds compiled with FMA)
 #[inline(always)]
 #[allow(clippy::excessive_precision, clippy::needless_range_loop)]
 pub fn sin_cos_lanes_f<const N: usize, const F: bool>(x: [f64; N]) -> ([f64; N], [f64; N]) {
@@ -67,6 +67,14 @@ pub fn sin_cos_lanes_f<const N: usize, const F: bool>(x: [f64; N]) -> ([f64; N],
         let c0 = (cb & !swap) | (sb & swap);
         s_out[l] = f64::from_bits(s0 ^ ((kb & 2) << 62));
         c_out[l] = f64::from_bits(c0 ^ ((kb.wrapping_add(1) & 2) << 62));
+    }
+    // beyond |x| < 1e5 the reduction loses digits: those (rare) lanes from libm
+    if x.iter().any(|v| !(v.abs() < 1e5)) {
+        for l in 0..N {
+            if !(x[l].abs() < 1e5) {
+                (s_out[l], c_out[l]) = x[l].sin_cos();
+            }
+        }
     }
     (s_out, c_out)
 }
@@ -146,6 +154,22 @@ mod tests {
             let (s, c) = super::sin_cos(x);
             assert!((s - x.sin()).abs() < 1e-15 && (c - x.cos()).abs() < 1e-15, "{x}");
         }
+    }
+
+    #[test]
+    fn lanes_beyond_the_reduction_range_are_libm_exact() {
+        // one large angle among ordinary ones: that lane from libm, the others unchanged
+        for big in [1e5, -2.5e6, 1e12, 3e300, f64::INFINITY] {
+            let x = [0.3, big, -1.2, 7.0];
+            for (s, c) in [super::sin_cos_lanes_f::<4, false>(x), super::sin_cos_lanes_f::<4, true>(x)] {
+                assert_eq!((s[1].to_bits(), c[1].to_bits()), (big.sin().to_bits(), big.cos().to_bits()), "{big}");
+                for l in [0, 2, 3] {
+                    assert!((s[l] - x[l].sin()).abs() < 4e-16 && (c[l] - x[l].cos()).abs() < 4e-16);
+                }
+            }
+        }
+        let (s, _) = super::sin_cos_lanes([f64::NAN, 0.5]);
+        assert!(s[0].is_nan() && (s[1] - 0.5f64.sin()).abs() < 4e-16);
     }
 
     #[test]
