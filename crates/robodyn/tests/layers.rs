@@ -117,6 +117,8 @@ fn layers_depend_only_downwards() {
                 "Model" | "JointType" => "model".to_string(),
                 "Error" | "Result" => "error".to_string(),
                 "dispatch" => "simd".to_string(),
+                // defined in dynamics/kernels/fd.rs (a macro_export lands at the crate root)
+                "by_dim" => "dynamics".to_string(),
                 "tests" | "" => continue,
                 _ => used,
             };
