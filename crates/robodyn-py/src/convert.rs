@@ -187,6 +187,14 @@ fn check_rows_finite(what: &str, data: &[f64], len: usize, batched: bool, label:
 
 /// a joint-space argument (n,) or (N, n), shape and values checked
 pub(crate) fn joint_rows<'a>(arr: &'a PyReadonlyArrayDyn<'_, f64>, what: &str, model: &Model) -> PyResult<Rows<'a>> {
+    let r = joint_shape(arr, what, model)?;
+    check_rows_finite(what, &r.data, r.len, r.rows.is_some(), true)?;
+    Ok(r)
+}
+
+/// a joint-space argument (n,) or (N, n), its shape checked but not its values: for batches that
+/// check them chunk by chunk as they run (`par_checked`)
+pub(crate) fn joint_shape<'a>(arr: &'a PyReadonlyArrayDyn<'_, f64>, what: &str, model: &Model) -> PyResult<Rows<'a>> {
     let n = model.nv();
     let (data, shape) = array_data(arr);
     let rows = match shape.as_slice() {
@@ -197,8 +205,14 @@ pub(crate) fn joint_rows<'a>(arr: &'a PyReadonlyArrayDyn<'_, f64>, what: &str, m
             return Err(errors::shape(what, expected.clone(), format!("{shape:?}"), format!("{what}: expected shape {expected} for this {n}-DOF robot, got {shape:?}")));
         }
     };
-    check_rows_finite(what, &data, n, rows.is_some(), true)?;
     Ok(Rows { data, rows, len: n })
+}
+
+/// the checks `joint_rows` and `check_limits` make on the values of a joint-space argument
+/// (finite, then within the prismatic limits when `enforce`)
+pub(crate) fn check_joint_values(what: &str, q: &Rows<'_>, model: &Model, enforce: bool) -> PyResult<()> {
+    check_rows_finite(what, &q.data, q.len, q.rows.is_some(), true)?;
+    check_limits(enforce, model, q)
 }
 
 /// an argument of `len` values per row (len,) or (N, len), a batch matching `q_rows`;
@@ -422,36 +436,82 @@ pub(crate) fn chunk_rows(rows: usize, lo: usize, hi: usize, lanes: usize) -> usi
     (rows / (4 * rayon::current_num_threads().max(1))).clamp(lo, hi).div_ceil(lanes) * lanes
 }
 
-/// evaluate `f(model, data, k, out_k)` for k in 0..rows in parallel (GIL released), one pooled
-/// Data per worker; the error of the lowest failing row wins
+/// split `out` into chunks of `chunk` rows of `out_len` values and run `f(first_row, out_chunk)`
+/// on each in parallel with the GIL released; `f` answers the row that failed with its error, and
+/// the error of the lowest failing row wins
+fn par_chunks<E: Send, F>(py: Python<'_>, out: &mut [f64], out_len: usize, chunk: usize, f: F) -> Option<(usize, E)>
+where
+    F: Fn(usize, &mut [f64]) -> Result<(), (usize, E)> + Sync,
+{
+    let first: Mutex<Option<(usize, E)>> = Mutex::new(None);
+    py.detach(|| {
+        out.par_chunks_mut(out_len.max(1) * chunk).enumerate().for_each(|(c, o)| {
+            if let Err((k, e)) = f(c * chunk, o) {
+                let mut g = first.lock().unwrap_or_else(|p| p.into_inner());
+                if g.as_ref().is_none_or(|(r, _)| k < *r) {
+                    *g = Some((k, e));
+                }
+            }
+        })
+    });
+    first.into_inner().unwrap_or_else(|p| p.into_inner())
+}
+
+/// evaluate `f(model, data, k, out_k)` for k in 0..rows in parallel (GIL released), this worker's
+/// pooled Data for each chunk; the error of the lowest failing row wins
 pub(crate) fn par_rows<F>(py: Python<'_>, model: &ModelRef, rows: usize, out: &mut [f64], out_len: usize, f: F) -> PyResult<()>
 where
     F: Fn(&Model, &mut Data, usize, &mut [f64]) -> Result<(), Error> + Sync,
 {
-    let first: Mutex<Option<(usize, Error)>> = Mutex::new(None);
     let chunk = chunk_rows(rows, 16, 4096, 1);
     let out_len = out_len.max(1);
-    py.detach(|| {
-        out.par_chunks_mut(out_len * chunk).enumerate().for_each_init(
-            || model.data(),
-            |data, (c, o)| {
-                for (i, ok) in o.chunks_mut(out_len).enumerate() {
-                    let k = c * chunk + i;
-                    if let Err(e) = f(model, data, k, ok) {
-                        let mut g = first.lock().unwrap_or_else(|p| p.into_inner());
-                        if g.as_ref().is_none_or(|(r, _)| k < *r) {
-                            *g = Some((k, e));
-                        }
-                        return;
-                    }
-                }
-            },
-        )
+    let failed = par_chunks(py, out, out_len, chunk, |r0, o| {
+        let mut data = model.data();
+        for (i, ok) in o.chunks_mut(out_len).enumerate() {
+            f(model, &mut data, r0 + i, ok).map_err(|e| (r0 + i, e))?;
+        }
+        Ok(())
     });
-    match first.into_inner().unwrap_or_else(|p| p.into_inner()) {
+    match failed {
         Some((k, e)) => Err(errors::at_row(e, k)),
         None => Ok(()),
     }
+}
+
+/// run `fast(model, q_chunk, out_chunk)` over chunks of `chunk` rows of the batch `q` in parallel
+/// (GIL released), the values checked as the chunks are read instead of in a serial pass before:
+/// `fast` checks its own range as it runs and answers false for a chunk it did not take (a value
+/// out of its range, non-finite included); such a chunk is checked here (finite) and, if it passes,
+/// goes to `slow`. With `enforce`, every row is checked against the prismatic limits first. A chunk
+/// that fails is skipped, and the serial checks (`check_joint_values`) then name the first bad
+/// value, as they would have before the call.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn par_checked<F, G>(py: Python<'_>, model: &ModelRef, what: &str, q: &Rows<'_>, enforce: bool, out: &mut [f64], out_len: usize, chunk: usize, fast: F, slow: G) -> PyResult<()>
+where
+    F: Fn(&ModelRef, &[f64], &mut [f64]) -> bool + Sync,
+    G: Fn(&ModelRef, &[f64], &mut [f64]) + Sync,
+{
+    let n = q.len;
+    let failed = par_chunks(py, out, out_len, chunk, |r0, o| {
+        let qc = &q.data[r0 * n..(r0 + o.len() / out_len.max(1)) * n];
+        if enforce && qc.chunks_exact(n).any(|row| model.check_prismatic_limits(row).is_err()) {
+            return Err((r0, ()));
+        }
+        if fast(model, qc, o) {
+            return Ok(());
+        }
+        // a branch-free (vectorised) scan
+        if !qc.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            return Err((r0, ()));
+        }
+        slow(model, qc, o);
+        Ok(())
+    });
+    if failed.is_some() {
+        check_joint_values(what, q, model, enforce)?;
+        return Err(errors::what::<errors::InternalError>(what, format!("{what}: a chunk of the batch failed its checks, the whole batch passed them; please report it")));
+    }
+    Ok(())
 }
 
 /// run `f` on one row (here, with this thread's Data) or a batch (in parallel); answer the

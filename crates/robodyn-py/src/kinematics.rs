@@ -2,9 +2,9 @@
 //! joint_axes_world. Arguments, outputs and batches go through `convert.rs`.
 use crate::convert::{self, as_array, fast_q, new_raw, run, same_rows};
 use crate::errors::{err, guarded};
-use crate::PyModel;
+use crate::{ModelRef, PyModel};
 use pyo3::prelude::*;
-use rayon::prelude::*;
+use robodyn::kinematics::fk_batch;
 use robodyn::kinematics::fk::{forward_kinematics, link_frame, tool_pose};
 use robodyn::kinematics::jacobian::{compute_jacobian_analytic, jacobian_dot_qd, jacobian_row_major, Frame, Rep};
 
@@ -36,15 +36,22 @@ impl PyModel {
             let model = lease.model().clone();
             drop(lease);
             let aq = as_array(q, "q")?;
-            let qi = self.q_rows(&aq, "q", &model)?;
-            if let Some(rows) = qi.rows.filter(|_| robodyn::kinematics::fk_batch::applies(&model, &qi.data)) {
-                // serial chain: SIMD lanes across configurations, rayon across chunks
+            let qi = convert::joint_shape(&aq, "q", &model)?;
+            if let (Some(rows), true) = (qi.rows, model.is_chain) {
+                // serial chain: SIMD lanes across configurations, rayon across chunks, each chunk
+                // checked as it is read; angles too large for the lane sin/cos row by row
                 let (arr, o) = convert::output(py, out, qi.rows, &[4, 4], &[Some(&qi)])?;
-                let n = model.nv();
                 let chunk = convert::chunk_rows(rows, 1024, 1024, 1);
-                py.detach(|| o.par_chunks_mut(16 * chunk).zip(qi.data.par_chunks(n * chunk)).for_each(|(ob, qb)| robodyn::kinematics::fk_batch::fk_chain_batch(&model, qb, ob)));
+                let slow = |m: &ModelRef, qb: &[f64], ob: &mut [f64]| {
+                    let mut data = m.data();
+                    for (qk, ok) in qb.chunks_exact(m.nv()).zip(ob.chunks_exact_mut(16)) {
+                        tool_pose(m, &mut data, qk).write_row_major(ok);
+                    }
+                };
+                convert::par_checked(py, &model, "q", &qi, self.enforce(), o, 16, chunk, |m, qb, ob| fk_batch::fk_chain_rows(m, qb, ob), slow)?;
                 return Ok(arr);
             }
+            convert::check_joint_values("q", &qi, &model, self.enforce())?;
             run(py, &model, qi.rows, &[4, 4], out, &[Some(&qi)], |m, d, k, o| {
                 tool_pose(m, d, qi.row(k)).write_row_major(o);
                 Ok(())

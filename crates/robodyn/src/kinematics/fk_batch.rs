@@ -168,6 +168,13 @@ fn block_fast<const W: usize, const F: bool>(js: &[FastJoint], base: &crate::mat
             *ri = rx_rz::<_, F>(*ri, ca, sa, c, s);
         }
     }
+    write_poses(&r, &p, post, out);
+}
+
+/// the W poses x * post as rows of 16 (row-major 4x4) into `out`; apart from the kernels (not
+/// inlined) so that their code does not change with this one's
+#[inline(never)]
+fn write_poses<const W: usize>(r: &[[Lanes<W>; 3]; 3], p: &[Lanes<W>; 3], post: &crate::math::Se3, out: &mut [f64]) {
     // tool: x <- x * post (a pure translation, or none, for most DH tools)
     let post_turns = post.r != crate::math::Mat3::identity();
     for l in 0..W {
@@ -207,15 +214,41 @@ fn run<const W: usize, const F: bool>(model: &Model, qs: &[f64], out: &mut [f64]
     }
 }
 
+/// true when every value of `qs` is below 1e5 in magnitude (so finite), at the CPU's vector width
+#[inline(always)]
+fn small<const W: usize, const F: bool>(qs: &[f64]) -> bool {
+    // a branch-free fold vectorises (`all` stops early and does not)
+    qs.iter().fold(true, |ok, v| ok & (v.abs() < 1e5))
+}
+
 crate::simd::dispatch! {
     /// `run` compiled for the CPU: 8 configurations per AVX-512 register, 4 per AVX2 register
     fn run_rows(model: &Model, qs: &[f64], out: &mut [f64]) = run
+}
+
+crate::simd::dispatch! {
+    /// `small` compiled for the CPU (apart from `run_rows`: inlined there, it changed the
+    /// kernel's code and cost the UR5 a quarter more time)
+    fn all_small(qs: &[f64]) -> bool = small
 }
 
 /// true when `fk_chain_batch` applies: a serial chain and every revolute angle below 1e5 rad
 pub fn applies(model: &Model, qs: &[f64]) -> bool {
     // a branch-free fold vectorises (`all` stops early and does not)
     model.is_chain && qs.iter().fold(true, |ok, v| ok & (v.abs() < 1e5))
+}
+
+/// `fk_chain_batch` when it applies (`applies(model, qs)`, checked in the same pass at the
+/// kernel's vector width): true; else false, and `out` is left as it was
+pub fn fk_chain_rows(model: &Model, qs: &[f64], out: &mut [f64]) -> bool {
+    let n = model.nv();
+    let rows = qs.len() / n.max(1);
+    debug_assert!(out.len() == rows * 16);
+    if !(model.is_chain && n > 0 && all_small(qs)) {
+        return false;
+    }
+    run_rows(model, &qs[..rows * n], &mut out[..rows * 16]);
+    true
 }
 
 /// tool poses (16 values each, row-major 4x4) of the configurations in `qs` (rows of n);
@@ -261,6 +294,23 @@ mod tests {
                     assert!((out[k * 16 + e] - expect[e]).abs() < 1e-12, "row {k} elem {e}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn checked_rows_refuse_what_the_lanes_cannot_take() {
+        let model = random_model(4, "RRRRRR", Convention::Modified);
+        let qs: Vec<f64> = (0..21 * 6).map(|i| ((i * 7919) % 1000) as f64 * 0.01 - 5.0).collect();
+        let (mut a, mut b) = (vec![0.0; 21 * 16], vec![0.0; 21 * 16]);
+        fk_chain_batch(&model, &qs, &mut a);
+        assert!(fk_chain_rows(&model, &qs, &mut b));
+        assert_eq!(a, b);
+        for bad in [f64::NAN, f64::INFINITY, -2e5] {
+            let mut q = qs.clone();
+            q[17 * 6 + 4] = bad;
+            let mut c = vec![7.0; 21 * 16];
+            assert!(!fk_chain_rows(&model, &q, &mut c), "{bad}");
+            assert!(c.iter().all(|&v| v == 7.0), "{bad}: nothing written");
         }
     }
 
