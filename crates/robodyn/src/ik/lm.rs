@@ -26,20 +26,20 @@ const TAU: f64 = 2.0 * std::f64::consts::PI;
 /// Levenberg–Marquardt IK of the tool pose `target` from `q0` (n values): stack buffers and the
 /// fused chain walk for serial chains up to 8 joints, the workspace's buffers otherwise
 pub fn solve(model: &Model, ws: &mut IkWorkspace, target: &Se3, q0: &[f64], opts: &IkOptions) -> IkResult {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx2") {
-            // the same code compiled for AVX2 (4-lane pose columns)
-            return unsafe { solve_avx2(model, ws, target, q0, opts) };
-        }
-    }
+    solve_cpu(model, ws, target, q0, opts)
+}
+
+/// `solve_dispatch` for `simd::dispatch!` (the lanes and fused multiply-adds are not used: the
+/// same operations, bit for bit, in wider registers)
+#[inline(always)]
+fn solve_k<const W: usize, const F: bool>(model: &Model, ws: &mut IkWorkspace, target: &Se3, q0: &[f64], opts: &IkOptions) -> IkResult {
     solve_dispatch(model, ws, target, q0, opts)
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn solve_avx2(model: &Model, ws: &mut IkWorkspace, target: &Se3, q0: &[f64], opts: &IkOptions) -> IkResult {
-    solve_dispatch(model, ws, target, q0, opts)
+crate::simd::dispatch! {
+    /// the solver compiled for AVX2 where the CPU has it (4-lane pose columns in one register);
+    /// AVX-512 adds nothing to it
+    fn solve_cpu(model: &Model, ws: &mut IkWorkspace, target: &Se3, q0: &[f64], opts: &IkOptions) -> IkResult = solve_k, max = crate::simd::Level::Avx2
 }
 
 /// the storage by size: a chain of N <= 8 joints on the stack, anything else on the heap
