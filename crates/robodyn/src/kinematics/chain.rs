@@ -128,14 +128,14 @@ fn slow_compose(model: &Model, i: usize, x: &CPose, q: f64) -> CPose {
     CPose::from_se3(&model.joints[i].compose(&x.to_se3(), q))
 }
 
-/// the world axis of a joint from its body pose
+/// the world axis of a joint from its body pose, padded to four lanes (a whole register: copied
+/// without reading part of a stored pose column, which stalls the store forwarding)
 #[inline(always)]
-pub(crate) fn axis_of(j: &CJoint, x: &CPose) -> Vec3 {
+pub(crate) fn axis_of(j: &CJoint, x: &CPose) -> V4 {
     if j.zaxis {
-        Vec3::new(x.c[2][0], x.c[2][1], x.c[2][2])
+        x.c[2]
     } else {
-        let a = lin3(&x.c[0], j.axis.x, &x.c[1], j.axis.y, &x.c[2], j.axis.z);
-        Vec3::new(a[0], a[1], a[2])
+        lin3(&x.c[0], j.axis.x, &x.c[1], j.axis.y, &x.c[2], j.axis.z)
     }
 }
 
@@ -150,7 +150,7 @@ pub struct Chain<const N: usize> {
 }
 
 impl<const N: usize> Chain<N> {
-    #[inline]
+    #[inline(always)]
     /// the chain of `model` prepared for walks
     pub fn new(model: &Model) -> Chain<N> {
         debug_assert!(model.is_chain && model.nv() == N);
@@ -188,21 +188,23 @@ impl<const N: usize> Chain<N> {
     /// geometric Jacobian (base frame) as N columns [v; omega] padded to 8, and the tool pose
     #[inline(always)]
     pub fn jacobian_cols(&self, model: &Model, q: &[f64; N], cols: &mut [[f64; 8]; N]) -> CPose {
-        let mut z = [Vec3::zeros(); N];
-        let mut o = [Vec3::zeros(); N];
+        // axes and origins as whole padded columns (Siciliano et al. eq. 3.30 below)
+        let mut z = [V4::zero(); N];
+        let mut o = [V4::zero(); N];
         let tool = self.walk(model, q, |i, x| {
             z[i] = axis_of(&self.j[i], x);
-            o[i] = x.pvec();
+            o[i] = x.p;
         });
-        let pe = tool.pvec();
+        let pe = tool.p;
         for i in 0..N {
+            let zi = z[i].0;
             cols[i] = if i > self.tool_body {
                 [0.0; 8]
             } else if self.j[i].revolute {
-                let v = z[i].cross(&(pe - o[i]));
-                [v.x, v.y, v.z, z[i].x, z[i].y, z[i].z, 0.0, 0.0]
+                let v = z[i].cross(pe - o[i]).0;
+                [v[0], v[1], v[2], zi[0], zi[1], zi[2], 0.0, 0.0]
             } else {
-                [z[i].x, z[i].y, z[i].z, 0.0, 0.0, 0.0, 0.0, 0.0]
+                [zi[0], zi[1], zi[2], 0.0, 0.0, 0.0, 0.0, 0.0]
             };
         }
         tool

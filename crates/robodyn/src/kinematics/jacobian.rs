@@ -61,8 +61,8 @@ pub fn jacobian_row_major(model: &Model, data: &mut Data, q: &[f64], frame: Fram
     if model.is_chain {
         // the fused chain walk (chain.rs) for the common sizes
         match n {
-            6 => return jacobian_chain::<6>(model, q, frame, out),
-            7 => return jacobian_chain::<7>(model, q, frame, out),
+            6 => return jacobian_chain_cpu::<6>(model, q, frame, out),
+            7 => return jacobian_chain_cpu::<7>(model, q, frame, out),
             _ => {}
         }
     }
@@ -104,8 +104,22 @@ pub fn jacobian_row_major(model: &Model, data: &mut Data, q: &[f64], frame: Fram
     }
 }
 
+/// `jacobian_chain` for the dispatch (the lanes and fused multiply-adds are not used: the same
+/// operations, bit for bit, in wider registers)
+#[inline(always)]
+fn jacobian_chain_k<const W: usize, const F: bool, const N: usize>(model: &Model, q: &[f64], frame: Frame, out: &mut [f64]) {
+    jacobian_chain::<N>(model, q, frame, out)
+}
+
+crate::simd::dispatch! {
+    /// `jacobian_chain` compiled for AVX2 where the CPU has it: each padded pose column is one
+    /// register, and a load of part of a column no longer waits on two half stores (SSE2 code
+    /// spent a sixth of the Panda's Jacobian there)
+    fn jacobian_chain_cpu<const N: usize>(model: &Model, q: &[f64], frame: Frame, out: &mut [f64]) = jacobian_chain_k::<N>, max = crate::simd::Level::Avx2
+}
+
 /// `jacobian_row_major` of an N-joint serial chain through `chain::Chain`
-#[inline]
+#[inline(always)]
 fn jacobian_chain<const N: usize>(model: &Model, q: &[f64], frame: Frame, out: &mut [f64]) {
     let ch = crate::kinematics::chain::Chain::<N>::new(model);
     let mut qa = [0.0; N];
