@@ -28,11 +28,16 @@ import time
 import timeit
 from pathlib import Path
 
-import numpy as np
+# one BLAS thread: OpenBLAS's idle threads spin after each numpy call, and process CPU time (what
+# this benchmark reads) would count their spinning against whichever call is being timed (a perf
+# profile of robot.jacobian in a loop: 6 % of the samples in blas_thread_server)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import robodyn as rd
-from robodyn import _core
-from _common import once, table
+import numpy as np  # noqa: E402
+
+import robodyn as rd  # noqa: E402
+from robodyn import _core  # noqa: E402
+from _common import once, table  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_urdf_fast import ERD, rpy_chain_urdf  # noqa: E402
