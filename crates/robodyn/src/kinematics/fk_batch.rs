@@ -4,6 +4,7 @@
 //! every product is one vector instruction; the kernel is compiled by `simd::dispatch!` for
 //! AVX-512 (W = 8), AVX2 + FMA (W = 4) or any CPU (W = 4), picked at run time. DH-like joints take
 //! the fused step `simd::rx_rz`.
+use crate::math::{Mat3, Se3};
 use crate::model::{JointType, Model};
 use crate::simd::{fm, rx_rz, rz, Lanes, Ln};
 
@@ -146,6 +147,32 @@ fn fast_joints(model: &Model) -> Option<Vec<FastJoint>> {
     }).collect()
 }
 
+/// fold the tool's rotation into the fast joints: post.r = Rz(g) Rx(b) Rz(d) (ZXZ Euler angles),
+/// Rz(g) joins the last joint's theta and Rx(b) Rz(d), with the translation Rz(-g) post.p before
+/// it, becomes one more fused step (q = 0): one lane step per block instead of a 3x3 product per
+/// configuration. Answers what is left of the tool (the identity, or the tool itself when its
+/// angles are ill-conditioned: b near 0 or pi but not exactly)
+fn fold_tool(js: &mut Vec<FastJoint>, post: &Se3) -> Se3 {
+    let r = &post.r;
+    if *r == Mat3::identity() || js.is_empty() {
+        return *post;
+    }
+    let sb = r[(2, 0)].hypot(r[(2, 1)]);
+    let (g, cb, sb, d) = if sb < 1e-15 {
+        // a turn about z only (b = 0), or about z then Rx(pi)
+        (r[(1, 0)].atan2(r[(0, 0)]), r[(2, 2)].signum(), 0.0, 0.0)
+    } else if sb > 1e-6 {
+        (r[(0, 2)].atan2(-r[(1, 2)]), r[(2, 2)], sb, r[(2, 0)].atan2(r[(2, 1)]))
+    } else {
+        return *post;
+    };
+    let last = js.len() - 1;
+    js[last].theta += g;
+    let t = crate::math::rotz(-g) * post.p;
+    js.push(FastJoint { ca: cb, sa: sb, theta: d, t: [t.x, t.y, t.z] });
+    Se3::identity()
+}
+
 /// one block of W configurations through the fast kernel: per joint and row, p += R t, then
 /// R <- R Rx(alpha) Rz(q) fused in registers
 #[inline(always)]
@@ -159,8 +186,8 @@ fn block_fast<const W: usize, const F: bool>(js: &[FastJoint], base: &crate::mat
         p[i] = splat(base.p[i]);
     }
     for (k, jt) in js.iter().enumerate() {
-        let qj = Lanes(std::array::from_fn(|l| q[l * n + k] + jt.theta));
-        let (s, c) = qj.sin_cos::<F>();
+        // joint k turns by q_k + theta; the folded tool step (k = n) by theta alone
+        let (s, c) = if k < n { Lanes(std::array::from_fn(|l| q[l * n + k] + jt.theta)).sin_cos::<F>() } else { (splat(jt.theta.sin()), splat(jt.theta.cos())) };
         let (ca, sa) = (splat(jt.ca), splat(jt.sa));
         let t: [Lanes<W>; 3] = [splat(jt.t[0]), splat(jt.t[1]), splat(jt.t[2])];
         for (ri, pi) in r.iter_mut().zip(p.iter_mut()) {
@@ -199,8 +226,8 @@ fn run<const W: usize, const F: bool>(model: &Model, qs: &[f64], out: &mut [f64]
     let full = qs.len() / n / W * W;
     let (qf, qt) = qs.split_at(full * n);
     let (of, ot) = out.split_at_mut(full * 16);
-    if let Some(js) = fast_joints(model) {
-        let post = model.joints[model.tool_body].frame_post.mul(&model.tool);
+    if let Some(mut js) = fast_joints(model) {
+        let post = fold_tool(&mut js, &model.tool_in_body);
         for (qb, ob) in qf.chunks_exact(W * n).zip(of.chunks_exact_mut(W * 16)) {
             block_fast::<W, F>(&js, &model.base_xz, &post, n, qb, ob);
         }
@@ -272,12 +299,21 @@ mod tests {
     fn fast_kernel_equals_scalar_fk() {
         // DH tables without offsets take the fused revolute-z kernel
         use crate::model::dh::{model_from_dh, DhLink};
-        use crate::math::{rotx, Se3, Vec3};
+        use crate::math::{rotx, rotz, rpy, Se3, Vec3};
         let p = std::f64::consts::FRAC_PI_2;
         let rows = [(0.0, p, 0.6718), (0.4318, 0.0, 0.0), (0.0203, -p, 0.15005), (0.0, p, 0.4318), (0.0, -p, 0.0), (0.0, 0.0, 0.0)];
         let links: Vec<DhLink> = rows.iter().map(|&(a, al, d)| DhLink::revolute(a, al, d, 0.0)).collect();
-        // a turned tool, a pure translation, and none (the last two skip the final rotation)
-        let tools = [Se3::new(rotx(-0.7), Vec3::new(0.01, 0.02, 0.1)), Se3::from_translation(Vec3::new(0.0, 0.0, 0.107)), Se3::identity()];
+        // turned tools (folded into the joints: a general turn, about z only, about z then by pi
+        // about x), a pure translation and none (no final rotation)
+        let p0 = Vec3::new(0.01, 0.02, 0.1);
+        let tools = [
+            Se3::new(rotx(-0.7), p0),
+            Se3::new(rpy(0.3, -1.1, 2.0), p0),
+            Se3::new(rotz(0.8), p0),
+            Se3::new(rotz(-2.5) * rotx(std::f64::consts::PI), p0),
+            Se3::from_translation(Vec3::new(0.0, 0.0, 0.107)),
+            Se3::identity(),
+        ];
         for (conv, tool) in [Convention::Standard, Convention::Modified].into_iter().flat_map(|c| tools.iter().map(move |t| (c, *t))) {
             let base = Se3::new(rotx(0.3), Vec3::new(0.1, -0.2, 0.3));
             let model = model_from_dh("puma", &links, conv, base, tool).unwrap();
