@@ -261,17 +261,16 @@ crate::simd::dispatch! {
 
 /// true when `fk_chain_batch` applies: a serial chain and every revolute angle below 1e5 rad
 pub fn applies(model: &Model, qs: &[f64]) -> bool {
-    // a branch-free fold vectorises (`all` stops early and does not)
-    model.is_chain && qs.iter().fold(true, |ok, v| ok & (v.abs() < 1e5))
+    model.is_chain && all_small(qs)
 }
 
-/// `fk_chain_batch` when it applies (`applies(model, qs)`, checked in the same pass at the
-/// kernel's vector width): true; else false, and `out` is left as it was
+/// `fk_chain_batch` when it applies (`applies(model, qs)`, the scan at the CPU's vector width,
+/// on rows then hot in cache): true; else false, and `out` is left as it was
 pub fn fk_chain_rows(model: &Model, qs: &[f64], out: &mut [f64]) -> bool {
     let n = model.nv();
     let rows = qs.len() / n.max(1);
     debug_assert!(out.len() == rows * 16);
-    if !(model.is_chain && n > 0 && all_small(qs)) {
+    if n == 0 || !applies(model, qs) {
         return false;
     }
     run_rows(model, &qs[..rows * n], &mut out[..rows * 16]);
