@@ -48,7 +48,7 @@ pub fn sin_cos_lanes_f<const N: usize, const F: bool>(x: [f64; N]) -> ([f64; N],
         let r = fnm(k, PIO2_2T, fnm(k, PIO2_2, fnm(k, PIO2_1, xl)));
         let z = r * r;
         // with FMA on single states (4 lanes: latency-bound): Estrin's scheme, a shorter dependency
-        // chain; else Horner's (fewer operations)
+        // chain; else Horner's (fewer operations), fused where the build has FMA
         let z2 = z * z;
         let (sp, cp) = if F && N <= 4 {
             let z4 = z2 * z2;
@@ -56,7 +56,9 @@ pub fn sin_cos_lanes_f<const N: usize, const F: bool>(x: [f64; N]) -> ([f64; N],
             let cp = fm(z4, fm(z, C[5], C[4]), fm(z2, fm(z, C[3], C[2]), fm(z, C[1], C[0])));
             (sp, cp)
         } else {
-            (S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5])))), C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5])))))
+            let sp = fm(z, fm(z, fm(z, fm(z, fm(z, S[5], S[4]), S[3]), S[2]), S[1]), S[0]);
+            let cp = fm(z, fm(z, fm(z, fm(z, fm(z, C[5], C[4]), C[3]), C[2]), C[1]), C[0]);
+            (sp, cp)
         };
         let sr = fm(r * z, sp, r);
         let cr = fm(z2, cp, fnm(0.5, z, 1.0));
