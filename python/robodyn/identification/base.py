@@ -140,6 +140,26 @@ def pivoted_rank(W: np.ndarray) -> int:
     return int(np.sum(d > max(W.shape) * np.finfo(float).eps * d[0]))
 
 
+def named_relations(K: np.ndarray, ind, names) -> tuple[list, list]:
+    """The base parameters' names (``R`` appended when regrouped) and their relations, the
+    regrouped ones first: row r of ``K`` is base parameter ``names[ind[r]]``.
+
+    >>> import numpy as np
+    >>> from robodyn.identification.base import named_relations
+    >>> named_relations(np.array([[1.0, 0.5, 0.0], [0.0, 0.0, 1.0]]), [0, 2], ["ZZ1", "M1", "MX2"])
+    (['ZZ1R', 'MX2'], ['ZZ1R = ZZ1 + 0.5 M1', 'MX2 = MX2'])
+    """
+    bnames, relations = [], []
+    for r, k in enumerate(ind):
+        terms = [(names[j], c) for j, c in enumerate(K[r]) if j != k and c != 0.0]
+        nm = names[k] + ("R" if terms else "")
+        bnames.append(nm)
+        rhs = names[k] + "".join(f" {'+' if c > 0 else '-'} {_fmt_coef(abs(c))}{t}" for t, c in terms)
+        relations.append(f"{nm} = {rhs}")
+    grouped = [s for s in relations if " + " in s or " - " in s]
+    return bnames, grouped + [s for s in relations if s not in grouped]
+
+
 def base_parameters(robot, friction: bool = True, armature: bool = False, coulomb=None, gravity=None,
                     samples: int | None = None, tol: float = DEFAULT_TOL, rng=0) -> BaseParameters:
     """The base parameters of ``robot`` for the regressor switches (``friction``, ``armature``,
@@ -172,18 +192,7 @@ def base_parameters(robot, friction: bool = True, armature: bool = False, coulom
         Kd = np.linalg.lstsq(W[:, ind], W[:, dep], rcond=None)[0]
         Kd[np.abs(Kd) < 1e-9 * max(1.0, np.abs(Kd).max())] = 0.0
         K[:, dep] = Kd
-    bnames, relations = [], []
-    for r, k in enumerate(ind):
-        terms = [(names[j], K[r, j]) for j in dep if K[r, j] != 0.0]
-        nm = names[k] + ("R" if terms else "")
-        bnames.append(nm)
-        if terms:
-            rhs = names[k] + "".join(f" {'+' if c > 0 else '-'} {_fmt_coef(abs(c))}{t}" for t, c in terms)
-            relations.append(f"{nm} = {rhs}")
-        else:
-            relations.append(f"{nm} = {names[k]}")
-    # relations of regrouped parameters first (the interesting ones), then the plain ones
-    relations = [s for s in relations if " + " in s or " - " in s] + [s for s in relations if not (" + " in s or " - " in s)]
+    bnames, relations = named_relations(K, ind, names)
     g = None if gravity is None else np.asarray(gravity, dtype=float)
     return BaseParameters(robot=robot, friction=friction, armature=armature, coulomb=coulomb, independent=ind, K=K,
                           names=bnames, standard_names=names, relations=relations, tol=tol, rank_check=rank, gravity=g)

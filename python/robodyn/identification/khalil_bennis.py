@@ -33,27 +33,13 @@ from __future__ import annotations
 import numpy as np
 
 from ._errors import IdentificationError
-from .base import BaseParameters, _fmt_coef
+from ..spatial import rotx as _rot_x, rotz as _rot_z, skew as _skew
+from .base import BaseParameters, named_relations
 
 # offsets of the 10 standard parameters of one link: XX, XY, XZ, YY, YZ, ZZ, MX, MY, MZ, M
 _XX, _XY, _XZ, _YY, _YZ, _ZZ, _MX, _MY, _MZ, _M = range(10)
 _INERTIA = (_XX, _XY, _XZ, _YY, _YZ, _ZZ)
 _SYM = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
-
-
-def _skew(p) -> np.ndarray:
-    # the cross-product matrix S(p), S(p) x = p x x
-    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
-
-
-def _rot_x(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _rot_z(a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def transfer_matrix(R, p) -> np.ndarray:
@@ -213,14 +199,7 @@ def khalil_bennis(robot, gravity=None) -> BaseParameters:
     ind = np.array([k for k in range(10 * n) if k not in gone], dtype=int)
     K = K_full[ind]
     K[np.abs(K) < 1e-12] = 0.0
-    bnames, relations = [], []
-    for r, k in enumerate(ind):
-        terms = [(names[j], K[r, j]) for j in range(10 * n) if j != k and K[r, j] != 0.0]
-        nm = names[k] + ("R" if terms else "")
-        bnames.append(nm)
-        rhs = names[k] + "".join(f" {'+' if c > 0 else '-'} {_fmt_coef(abs(c))}{t}" for t, c in terms)
-        relations.append(f"{nm} = {rhs}")
-    relations = [s for s in relations if " + " in s or " - " in s] + [s for s in relations if not (" + " in s or " - " in s)]
+    bnames, relations = named_relations(K, ind, names)
     g = None if gravity is None else np.asarray(gravity, dtype=float)
     return BaseParameters(robot=robot, friction=False, armature=False, coulomb=None, independent=ind, K=K,
                           names=bnames, standard_names=list(names), relations=relations, tol=0.0, rank_check=ind.size,
