@@ -119,6 +119,9 @@ def test_columns_selection_and_alternating_models():
     np.testing.assert_array_equal(a.regressor(q, qd, qdd, columns=cols), Y[..., cols])
     with pytest.raises(ValueError, match="columns"):
         a.regressor(q, qd, qdd, columns=[10_000])
+    # no column selected: an empty (n, 0) / (N, n, 0) answer, for one state and a batch
+    assert a.regressor(q[0], qd[0], qdd[0], columns=[]).shape == (6, 0)
+    assert a.regressor(q, qd, qdd, columns=[]).shape == (4, 6, 0)
     # the one-state fast path keeps per-thread buffers: switching between robots of other sizes is safe
     for _ in range(3):
         for r in (a, b):

@@ -240,11 +240,11 @@ fn check_sizes(n: usize, p: usize, m: usize, q: &[f64], qd: &[f64], qd_r: &[f64]
 }
 
 /// the shared pass (sizes checked): kinematics with (qd, qd_r, qdd_r), body blocks, propagation
-/// to the joints, friction and armature columns; `out` is row-major (n, p); W and F (lane width,
-/// FMA) are the `simd::dispatch!` parameters, unused: the pass is scalar code each build vectorises
+/// to the joints, friction and armature columns; `out` is row-major (n, p); scalar code, inlined
+/// into (and vectorised by) each `simd::dispatch!` build of its caller
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub(super) fn fill<const W: usize, const F: bool, const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) {
+pub(super) fn fill<const SL: bool>(model: &Model, work: &mut RegressorWork, q: &[f64], qd: &[f64], qd_r: &[f64], qdd_r: &[f64], opts: &RegressorOptions, out: &mut [f64]) {
     let n = model.nv();
     let p = param_count(n, opts);
     for row in out.chunks_mut(p) {
@@ -364,12 +364,14 @@ fn rows_k<const W: usize, const F: bool, const SL: bool>(
                     extra_columns(n, p, opts, &qd_r[(r0 + k) * n..(r0 + k + 1) * n], &qdd_r[(r0 + k) * n..(r0 + k + 1) * n], &mut io.out[k * n * p..(k + 1) * n * p]);
                 }
             }
-            None => fill::<W, F, SL>(model, work, &q[rows.clone()], &qd[rows.clone()], &qd_r[rows.clone()], &qdd_r[rows], opts, dst),
+            None => fill::<SL>(model, work, &q[rows.clone()], &qd[rows.clone()], &qd_r[rows.clone()], &qdd_r[rows], opts, dst),
         }
         // the group's rows, or their selected columns
         match cols {
             None if staged => out[r0 * n * p..(r0 + g) * n * p].copy_from_slice(&scratch[..g * n * p]),
             None => {}
+            // no column selected: nothing to copy (chunks of 0 values do not exist)
+            Some(_) if pc == 0 => {}
             Some(c) => {
                 for (o, full) in out[r0 * n * pc..(r0 + g) * n * pc].chunks_mut(pc).zip(scratch.chunks(p)) {
                     for (x, &j) in o.iter_mut().zip(c) {
