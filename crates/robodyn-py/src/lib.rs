@@ -119,8 +119,8 @@ impl PyModel {
 
     /// a joint-space argument (n,) or (N, n), checked, and within the limits when enforced
     pub(crate) fn q_rows<'a>(&self, arr: &'a numpy::PyReadonlyArrayDyn<'_, f64>, what: &str, model: &Model) -> PyResult<convert::Rows<'a>> {
-        let qi = convert::joint_rows(arr, what, model)?;
-        convert::check_limits(self.enforce(), model, &qi)?;
+        let qi = convert::joint_shape(arr, what, model)?;
+        convert::check_joint_values(what, &qi, model, self.enforce())?;
         Ok(qi)
     }
 }

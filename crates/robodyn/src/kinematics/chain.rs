@@ -50,11 +50,6 @@ impl CPose {
         let d = lin3(&c[0], x.p.x, &c[1], x.p.y, &c[2], x.p.z);
         CPose { c: [col(0), col(1), col(2)], p: Lanes::new(self.p[0] + d[0], self.p[1] + d[1], self.p[2] + d[2]) }
     }
-    #[inline(always)]
-    /// the origin
-    pub fn pvec(&self) -> Vec3 {
-        Vec3::new(self.p[0], self.p[1], self.p[2])
-    }
     /// row-major 4x4 into `out` (16 values)
     #[inline(always)]
     pub fn write_row_major(&self, out: &mut [f64]) {

@@ -176,7 +176,7 @@ fn fold_tool(js: &mut Vec<FastJoint>, post: &Se3) -> Se3 {
 /// one block of W configurations through the fast kernel: per joint and row, p += R t, then
 /// R <- R Rx(alpha) Rz(q) fused in registers
 #[inline(always)]
-fn block_fast<const W: usize, const F: bool>(js: &[FastJoint], base: &crate::math::Se3, post: &crate::math::Se3, n: usize, q: &[f64], out: &mut [f64]) {
+fn block_fast<const W: usize, const F: bool>(js: &[FastJoint], tool_sc: (f64, f64), base: &crate::math::Se3, post: &crate::math::Se3, n: usize, q: &[f64], out: &mut [f64]) {
     let mut r: [[Lanes<W>; 3]; 3] = [[splat(0.0); 3]; 3];
     let mut p: [Lanes<W>; 3] = [splat(0.0); 3];
     for i in 0..3 {
@@ -186,8 +186,8 @@ fn block_fast<const W: usize, const F: bool>(js: &[FastJoint], base: &crate::mat
         p[i] = splat(base.p[i]);
     }
     for (k, jt) in js.iter().enumerate() {
-        // joint k turns by q_k + theta; the folded tool step (k = n) by theta alone
-        let (s, c) = if k < n { Lanes(std::array::from_fn(|l| q[l * n + k] + jt.theta)).sin_cos::<F>() } else { (splat(jt.theta.sin()), splat(jt.theta.cos())) };
+        // joint k turns by q_k + theta; the folded tool step (k = n) by its fixed theta
+        let (s, c) = if k < n { Lanes(std::array::from_fn(|l| q[l * n + k] + jt.theta)).sin_cos::<F>() } else { (splat(tool_sc.0), splat(tool_sc.1)) };
         let (ca, sa) = (splat(jt.ca), splat(jt.sa));
         let t: [Lanes<W>; 3] = [splat(jt.t[0]), splat(jt.t[1]), splat(jt.t[2])];
         for (ri, pi) in r.iter_mut().zip(p.iter_mut()) {
@@ -228,8 +228,10 @@ fn run<const W: usize, const F: bool>(model: &Model, qs: &[f64], out: &mut [f64]
     let (of, ot) = out.split_at_mut(full * 16);
     if let Some(mut js) = fast_joints(model) {
         let post = fold_tool(&mut js, &model.tool_in_body);
+        // sin and cos of the folded tool step's theta, once for all blocks
+        let tool_sc = js.get(n).map_or((0.0, 1.0), |jt| (jt.theta.sin(), jt.theta.cos()));
         for (qb, ob) in qf.chunks_exact(W * n).zip(of.chunks_exact_mut(W * 16)) {
-            block_fast::<W, F>(&js, &model.base_xz, &post, n, qb, ob);
+            block_fast::<W, F>(&js, tool_sc, &model.base_xz, &post, n, qb, ob);
         }
     } else {
         for (qb, ob) in qf.chunks_exact(W * n).zip(of.chunks_exact_mut(W * 16)) {
