@@ -2,7 +2,7 @@
 //!
 //! One state (n,) answers (n, p); a batch (N, n) answers (N, n, p), computed in parallel (rayon)
 //! with the GIL released, one `RegressorWork` per worker.
-use crate::convert::{fast_vec as fast_vector, joint_rows as read_joint_input, new_raw, output, Rows as JointInput};
+use crate::convert::{chunk_rows, fast_vec as fast_vector, joint_rows as read_joint_input, new_raw, output, Rows as JointInput};
 use crate::{array_data, as_array, err, PyModel};
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -58,9 +58,6 @@ fn options(model: &Model, gravity: Option<&Bound<'_, PyAny>>, friction: bool, ar
     Ok(RegressorOptions { gravity: gravity_of(model, gravity)?, friction: if friction { Some(coulomb_of(model, coulomb)?) } else { None }, armature })
 }
 
-/// rows of a batch per parallel task: a multiple of the 4 / 8 lanes of the chain kernel
-const CHUNK: usize = 64;
-
 /// the regressor for one state or a batch: `f(model, work, m, inputs, cols, out)` fills the m
 /// states' (n, pc) blocks (`robodyn::identification::regressor_rows`); inputs must all be (n,)
 /// or all (N, n); `cols`: keep only these columns (in this order); `out`: the caller's array
@@ -89,20 +86,22 @@ where
     let states = |r0: usize, m: usize| -> [&[f64]; 4] {
         let mut a: [&[f64]; 4] = [&[]; 4];
         for (s, x) in a.iter_mut().zip(inputs) {
-            *s = &x.data[r0 * n..(r0 + m) * n];
+            *s = x.rows_from(r0, m).0;
         }
         a
     };
     match rows {
         None => f(model, &mut RegressorWork::new(model), 1, &states(0, 1), cols, o).map_err(err)?,
         Some(_) if n * pc == 0 => {}
-        Some(_) => py
+        Some(r) => py
             .detach(|| {
-                o.par_chunks_mut(CHUNK * n * pc).enumerate().try_for_each_init(
+                // rows per parallel task: a multiple of the 4 / 8 lanes of the chain kernel
+                let chunk = chunk_rows(r, 64, 8192, 8);
+                o.par_chunks_mut(chunk * n * pc).enumerate().try_for_each_init(
                     || RegressorWork::new(model),
                     |work, (c, ok)| {
                         let m = ok.len() / (n * pc);
-                        f(model, work, m, &states(c * CHUNK, m), cols, ok)
+                        f(model, work, m, &states(c * chunk, m), cols, ok)
                     },
                 )
             })
