@@ -64,7 +64,7 @@ fn rnea_rows_by4(model: &Model, data: &mut Data, base: usize, q: &Rows<'_>, qd: 
 }
 
 /// batched inverse dynamics without a tool wrench, in parallel with the GIL released: chains of
-/// revolute-z joints take `dh_chain::inverse_dynamics_rows` (8 states per AVX-512 register, 4 per
+/// revolute-z joints take `kernels::rnea_rows::inverse_dynamics_rows` (8 states per AVX-512 register, 4 per
 /// AVX2 register), other robots `rnea_batch::inverse_dynamics4` four rows at a time;
 /// `vel` / `acc` false: qd / qdd are zero
 #[allow(clippy::too_many_arguments)]
@@ -76,7 +76,7 @@ fn rnea_batch(py: Python<'_>, model: &ModelRef, rows: usize, q: &Rows<'_>, qd: &
             let (qs, _) = q.rows_from(r0, m);
             let (qdv, qds) = qd.rows_from(r0, m);
             let (qddv, qdds) = qdd.rows_from(r0, m);
-            robodyn::dynamics::kernels::dh_chain::inverse_dynamics_rows(model, chain, qs, qdv, qds, qddv, qdds, vel, acc, opts, o);
+            robodyn::dynamics::kernels::rnea_rows::inverse_dynamics_rows(model, chain, qs, qdv, qds, qddv, qdds, vel, acc, opts, o);
         };
         if rows <= 1024 {
             // a small batch: on this thread (waking the pool would cost more than the work)

@@ -39,7 +39,7 @@ fn arm(name: &str, rows: &[(f64, f64, f64)], conv: Convention, prismatic: Option
 fn rnea_rows(model: &Model, data: &mut Data, qs: &[f64], opts: &DynOptions, out: &mut [f64]) {
     let n = model.nv();
     if let Some(chain) = model.rz_chain() {
-        return robodyn::dynamics::kernels::dh_chain::inverse_dynamics_rows(model, chain, qs, qs, n, qs, n, true, true, opts, out);
+        return robodyn::dynamics::kernels::rnea_rows::inverse_dynamics_rows(model, chain, qs, qs, n, qs, n, true, true, opts, out);
     }
     for (qb, ob) in qs.chunks_exact(4 * n).zip(out.chunks_exact_mut(4 * n)) {
         let r = |k: usize| &qb[k * n..(k + 1) * n];

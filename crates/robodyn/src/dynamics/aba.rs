@@ -79,17 +79,10 @@ crate::simd::dispatch! {
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn fd_chain<const F: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], opts: &DynOptions, f_tool: Option<&[f64; 6]>, qdd: &mut [f64]) -> bool {
-    if f_tool.is_some() || model.derived.rz.is_none() {
-        return false;
-    }
-    if let Some(chain) = &model.derived.rz {
-        chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
-    }
+    let (None, Some(chain)) = (f_tool, &model.derived.rz) else { return false };
+    chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
     let d = &mut *data;
-    match &model.derived.rz {
-        Some(chain) => crate::dynamics::kernels::fd::forward_single::<F>(model, chain, &d.scratch.sin_q, &d.scratch.cos_q, qd, tau, opts, d.mass_inv.as_mut_slice(), qdd),
-        None => false,
-    }
+    crate::dynamics::kernels::fd::forward_single::<F>(model, chain, &d.scratch.sin_q, &d.scratch.cos_q, qd, tau, opts, d.mass_inv.as_mut_slice(), qdd)
 }
 
 #[inline(always)]

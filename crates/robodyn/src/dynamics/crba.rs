@@ -41,12 +41,9 @@ pub fn mass_matrix_row_major(model: &Model, data: &mut Data, q: &[f64], armature
 /// the chain kernel writing M into `out`
 #[inline(always)]
 fn crba_chain_into<const W: usize, const F: bool>(model: &Model, data: &mut Data, q: &[f64], armature: bool, out: &mut [f64]) {
-    if let Some(chain) = &model.derived.rz {
-        chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
-    }
-    if let Some(chain) = &model.derived.rz {
-        crate::dynamics::kernels::crba::crba_k::<F>(&chain.links, &data.scratch.sin_q, &data.scratch.cos_q, |i| if armature { model.joints[i].armature() } else { 0.0 }, out);
-    }
+    let Some(chain) = &model.derived.rz else { return };
+    chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
+    crate::dynamics::kernels::crba::crba_k::<F>(&chain.links, &data.scratch.sin_q, &data.scratch.cos_q, |i| if armature { model.joints[i].armature() } else { 0.0 }, out);
 }
 
 crate::simd::dispatch! {
@@ -67,13 +64,10 @@ fn crba_any<const W: usize, const F: bool>(model: &Model, data: &mut Data, q: &[
 /// the revolute-z / Rx(alpha) chain kernel (`dynamics::kernels`); `model.derived.rz` must be set
 #[inline(always)]
 fn crba_chain<const F: bool>(model: &Model, data: &mut Data, q: &[f64], armature: bool) {
-    if let Some(chain) = &model.derived.rz {
-        chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
-    }
+    let Some(chain) = &model.derived.rz else { return };
+    chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
     let d = &mut *data;
-    if let Some(chain) = &model.derived.rz {
-        crate::dynamics::kernels::crba::crba_k::<F>(&chain.links, &d.scratch.sin_q, &d.scratch.cos_q, |i| if armature { model.joints[i].armature() } else { 0.0 }, d.mass.as_mut_slice());
-    }
+    crate::dynamics::kernels::crba::crba_k::<F>(&chain.links, &d.scratch.sin_q, &d.scratch.cos_q, |i| if armature { model.joints[i].armature() } else { 0.0 }, d.mass.as_mut_slice());
 }
 
 #[inline(always)]

@@ -127,16 +127,10 @@ fn rnea_body<const VEL: bool, const ACC: bool>(model: &Model, data: &mut Data, q
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn rnea_chain<const F: bool, const VEL: bool, const ACC: bool>(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], opts: &DynOptions, f_tool: Option<&[f64; 6]>, tau: &mut [f64]) -> bool {
-    if f_tool.is_some() || model.derived.rz.is_none() {
-        return false;
-    }
-    if let Some(chain) = &model.derived.rz {
-        chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
-    }
+    let (None, Some(chain)) = (f_tool, &model.derived.rz) else { return false };
+    chain.fill_sin_cos::<F>(&q[..model.nv()], &mut data.scratch.sin_q, &mut data.scratch.cos_q);
     let d = &*data;
-    if let Some(chain) = &model.derived.rz {
-        crate::dynamics::kernels::rnea::rnea_single::<F, VEL, ACC>(model, &chain.links, &d.scratch.sin_q, &d.scratch.cos_q, qd, qdd, opts, tau);
-    }
+    crate::dynamics::kernels::rnea::rnea_single::<F, VEL, ACC>(model, &chain.links, &d.scratch.sin_q, &d.scratch.cos_q, qd, qdd, opts, tau);
     true
 }
 

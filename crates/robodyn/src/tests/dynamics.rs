@@ -307,7 +307,7 @@ fn four_lane_sin_cos_is_accurate() {
     assert!(worst < 4e-16, "sin_cos4 error {worst:e}");
 }
 
-/// the revolute-z / Rx(alpha) chain kernels (`dh_chain.rs`) equal the general algorithms (the
+/// the revolute-z / Rx(alpha) chain kernels (`dynamics/kernels/`) equal the general algorithms (the
 /// same model with the chain constants removed), single states and batches of every length
 #[test]
 fn dh_chain_kernels_equal_general_algorithms() {

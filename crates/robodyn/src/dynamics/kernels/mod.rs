@@ -22,9 +22,3 @@ pub mod fd;
 pub(crate) mod packed;
 pub mod rnea;
 pub mod rnea_rows;
-
-/// the former single-file path of the chain kernels (kept for the bindings and older callers)
-pub mod dh_chain {
-    pub use super::rnea_rows::inverse_dynamics_rows;
-    pub use crate::model::rz_chain::{RzChain, MAX_DOF};
-}
