@@ -128,11 +128,11 @@ fn the_simd_build_equals_the_portable_pass() {
         let p = param_count(n, &opts);
         let (mut fast, mut portable) = (vec![0.0; n * p], vec![1.0; n * p]);
         regressor(&model, &mut work, &q, &qd, &qdd_r, &opts, &mut fast).unwrap();
-        fill::<4, false, false>(&model, &mut work, &q, &qd, &qd, &qdd_r, &opts, &mut portable);
+        fill::<false>(&model, &mut work, &q, &qd, &qd, &qdd_r, &opts, &mut portable);
         let scale = portable.iter().fold(1.0f64, |m, x| m.max(x.abs()));
         assert!(fast.iter().zip(&portable).all(|(a, b)| (a - b).abs() <= 1e-12 * scale), "{}: NE", model.name);
         regressor_slotine_li(&model, &mut work, &q, &qd, &qd_r, &qdd_r, &opts, &mut fast).unwrap();
-        fill::<4, false, true>(&model, &mut work, &q, &qd, &qd_r, &qdd_r, &opts, &mut portable);
+        fill::<true>(&model, &mut work, &q, &qd, &qd_r, &qdd_r, &opts, &mut portable);
         assert!(fast.iter().zip(&portable).all(|(a, b)| (a - b).abs() <= 1e-12 * scale), "{}: Slotine–Li", model.name);
     }
 }
@@ -190,9 +190,9 @@ fn the_chain_kernel_in_lanes_equals_the_general_pass() {
                     let r = k * n..(k + 1) * n;
                     let o = &mut want[k * n * p..(k + 1) * n * p];
                     if sl {
-                        fill::<4, false, true>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd_r[r.clone()], &qdd_r[r], &opts, o);
+                        fill::<true>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd_r[r.clone()], &qdd_r[r], &opts, o);
                     } else {
-                        fill::<4, false, false>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd[r.clone()], &qdd_r[r], &opts, o);
+                        fill::<false>(&model, &mut work, &q[r.clone()], &qd[r.clone()], &qd[r.clone()], &qdd_r[r], &opts, o);
                     }
                 }
                 let scale = want.iter().fold(1.0f64, |s, x| s.max(x.abs()));
