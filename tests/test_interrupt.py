@@ -69,3 +69,42 @@ def test_ctrl_c_stops_the_call(name):
     assert r["late"] < 0.5, f"{name}: KeyboardInterrupt {r['late']:.2f} s after SIGINT"
     if "out_all_nan" in r:
         assert r["out_all_nan"], "out= must be all NaN after an interrupt (never half-written)"
+
+
+DASK_CHILD = textwrap.dedent(r"""
+    import json, os, signal, threading, time
+    import numpy as np, dask, dask.array as da
+    import robodyn as rd
+    from robodyn import distributed as rdd
+
+    panda = rd.models.get("panda")
+    far = panda.fk(panda.qr); far[:3, 3] = [3.0, 0.0, 0.0]     # out of reach: ~10 s a block
+    q, ok = rdd.ik(panda, da.from_array(np.repeat(far[None], 4000, 0), chunks=(1000, 4, 4)), max_restarts=200)
+    sent = []
+    def interrupt():
+        c0 = time.process_time()
+        while time.process_time() - c0 < 0.2:                   # the workers' blocks are running
+            time.sleep(0.01)
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+    threading.Thread(target=interrupt, daemon=True).start()
+    try:
+        dask.compute(q, scheduler="threads", num_workers=2)
+        print(json.dumps({"finished": True}))
+    except KeyboardInterrupt:
+        late = time.perf_counter() - sent[0]
+        time.sleep(0.3)                                          # the workers' next check
+        c0 = time.process_time(); time.sleep(1.0)
+        print(json.dumps({"late": late, "cpu_after": time.process_time() - c0}))
+""")
+
+
+def test_ctrl_c_stops_the_dask_workers_blocks():
+    """Python delivers SIGINT to the main thread, waiting in dask.compute; the blocks on Dask's
+    worker threads must stop too (before the hook they ran on: 0.13-1 s of CPU per 0.5 s)."""
+    p = subprocess.run([sys.executable, "-c", DASK_CHILD], capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    assert "finished" not in r
+    assert r["late"] < 0.5, f"KeyboardInterrupt {r['late']:.2f} s after SIGINT"
+    assert r["cpu_after"] < 0.05, f"the workers still ran {r['cpu_after']:.2f} s of CPU in the second after Ctrl-C"

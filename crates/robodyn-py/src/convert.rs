@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use robodyn::math::{Se3, Vec3};
 use robodyn::{Data, Error, Model};
 use std::borrow::Cow;
-use std::sync::atomic::{AtomicBool, AtomicPtr, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 // ---------------------------------------------------------------- numpy handles
@@ -624,17 +624,37 @@ pub(crate) fn chunk_rows(rows: usize, lo: usize, hi: usize, lanes: usize) -> usi
 // workers read between rows or chunks (each well under 0.1 s), so they stop within about
 // `WATCH_MS` + one chunk, and the call raises KeyboardInterrupt. Nothing is left half-written: a
 // new answer is dropped, and the caller's `out=` is filled with NaN (`spoil`), as it is when a row
-// fails. Python delivers signals to the main thread only: a call from another thread runs to its
-// end (Ctrl-C interrupts the main thread as usual).
+// fails. Python delivers signals to the main thread only, so a call from another thread (a Dask
+// worker's block) also watches `CANCEL_EPOCH`: `cancel_running()` (robodyn.distributed's SIGINT
+// hook calls it on the main thread) stops every call that started before it.
 
 /// how often the calling thread checks for Ctrl-C while the workers run [ms]
 const WATCH_MS: u64 = 20;
+
+/// bumped by `cancel_running`: a call that sees it change since it started stops as at Ctrl-C
+static CANCEL_EPOCH: AtomicU64 = AtomicU64::new(0);
+
+/// stop every interruptible call running now, on any thread (each raises KeyboardInterrupt);
+/// calls started afterwards run normally
+pub(crate) fn cancel_running() {
+    CANCEL_EPOCH.fetch_add(1, Ordering::SeqCst);
+}
+
+/// a pending signal on the main thread, or a `cancel_running` since `epoch` (any thread)
+fn interrupted(epoch: u64) -> Option<PyErr> {
+    if let Err(e) = Python::attach(|py| py.check_signals()) {
+        return Some(e);
+    }
+    (CANCEL_EPOCH.load(Ordering::SeqCst) != epoch)
+        .then(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("cancelled: robodyn.distributed was interrupted (Ctrl-C)"))
+}
 
 /// run `work(stop)` with the GIL released on the rayon pool while this thread checks for Ctrl-C;
 /// `work` returns early (any value) once `stop` is set. A KeyboardInterrupt (or another signal
 /// handler's exception) when interrupted, else work's answer.
 pub(crate) fn interruptible<R: Send, W: FnOnce(&AtomicBool) -> R + Send>(py: Python<'_>, work: W) -> PyResult<R> {
     let stop = AtomicBool::new(false);
+    let epoch = CANCEL_EPOCH.load(Ordering::SeqCst);
     if rayon::current_thread_index().is_some() {
         // already on a pool thread (a nested call): waiting here could starve the pool
         return Ok(py.detach(|| work(&stop)));
@@ -652,7 +672,7 @@ pub(crate) fn interruptible<R: Send, W: FnOnce(&AtomicBool) -> R + Send>(py: Pyt
                 match rx.recv_timeout(std::time::Duration::from_millis(WATCH_MS)) {
                     Ok(r) => return Some(r),
                     Err(std::sync::mpsc::RecvTimeoutError::Timeout) if signal.is_none() => {
-                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        if let Some(e) = interrupted(epoch) {
                             stop.store(true, Ordering::Relaxed);
                             signal = Some(e);
                         }

@@ -263,6 +263,14 @@ fn simd_level() -> &'static str {
     robodyn::simd::level().name()
 }
 
+/// Stop every robodyn batch call running now, on any thread: each raises KeyboardInterrupt at its
+/// next check (within about 20 ms plus one chunk). Calls started afterwards run normally.
+/// robodyn.distributed's SIGINT hook calls it, so Ctrl-C also stops the Dask workers' blocks.
+#[pyfunction]
+fn _cancel_running() {
+    convert::cancel_running()
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyModel>()?;
@@ -273,6 +281,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     screws::register(m)?;
     control::register(m)?;
     m.add_function(wrap_pyfunction!(simd_level, m)?)?;
+    m.add_function(wrap_pyfunction!(_cancel_running, m)?)?;
     collision::register(m)?;
     motion::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -19,6 +19,9 @@ workers, equal to the in-memory call to the last bit. The robot travels to the w
 ``summary_plot(df)``                       the spread of a Monte-Carlo study
 =========================================  ==========================================
 
+Ctrl-C stops the blocks running on the worker threads as well as the wait on the main thread
+(see :func:`watch_interrupts`); with a distributed Client, :func:`compute` cancels its futures.
+
 It runs the same on a laptop (threads or a ``distributed.LocalCluster``), on a SLURM cluster
 (dask-jobqueue) or on Kubernetes: see docs/distributed.md.
 
@@ -37,10 +40,10 @@ import functools
 import numpy as np
 
 __all__ = ["fk", "jacobian", "inverse_dynamics", "mass_matrix", "forward_dynamics", "ik",
-           "compute", "require_dask", "LANES", "monte_carlo", "summary_plot", "regressor", "identification"]
+           "compute", "require_dask", "watch_interrupts", "LANES", "monte_carlo", "summary_plot", "regressor", "identification"]
 
 from ..errors import ShapeError
-from ._dask import LANES, require_dask
+from ._dask import LANES, require_dask, watch_interrupts
 
 
 def _rows(robot, x, what: str, width: int | None = None):
@@ -228,8 +231,12 @@ def compute(*arrays, progress: bool = True, **kwargs):
         client = None
     if client is not None:
         futures = client.compute(list(arrays), **kwargs)
-        dist_progress(futures, notebook=False)
-        return tuple(client.gather(futures))
+        try:
+            dist_progress(futures, notebook=False)
+            return tuple(client.gather(futures))
+        except KeyboardInterrupt:
+            client.cancel(futures)       # Ctrl-C: the cluster's workers stop these tasks too
+            raise
     from dask.diagnostics import ProgressBar
     with ProgressBar():
         return dask.compute(*arrays, **kwargs)
