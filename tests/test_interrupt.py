@@ -1,7 +1,8 @@
 """Ctrl-C stops long Rust calls (issue 19): a SIGINT sent 0.1 s into a batch, a simulation or a
 batch of simulations raises KeyboardInterrupt within about 0.2 s (the workers check between rows
-and chunks; the calling thread checks for signals every 20 ms). The bound here, 0.5 s, allows for
-a loaded 2-core machine: it is a correctness bound (before: 9 s and more), not a benchmark.
+and chunks; the calling thread checks for signals every 20 ms). The bound here, 1 s, allows for
+a loaded 2-core machine (0.52 s was seen at load 16): it is a correctness bound (before: 9 s and
+more), not a benchmark.
 
 Each call runs in a child process (the signal goes to that process's main thread, as Ctrl-C
 does); the child reports, per call, the seconds from the signal to the KeyboardInterrupt.
@@ -66,7 +67,7 @@ def test_ctrl_c_stops_the_call(name):
     assert p.returncode == 0, p.stderr[-2000:]
     r = json.loads(p.stdout.strip().splitlines()[-1])
     assert "finished" not in r, f"{name} finished in {r.get('finished'):.2f} s, before the interrupt: make it longer"
-    assert r["late"] < 0.5, f"{name}: KeyboardInterrupt {r['late']:.2f} s after SIGINT"
+    assert r["late"] < 1.0, f"{name}: KeyboardInterrupt {r['late']:.2f} s after SIGINT"
     if "out_all_nan" in r:
         assert r["out_all_nan"], "out= must be all NaN after an interrupt (never half-written)"
 
@@ -106,5 +107,5 @@ def test_ctrl_c_stops_the_dask_workers_blocks():
     assert p.returncode == 0, p.stderr[-2000:]
     r = json.loads(p.stdout.strip().splitlines()[-1])
     assert "finished" not in r
-    assert r["late"] < 0.5, f"KeyboardInterrupt {r['late']:.2f} s after SIGINT"
+    assert r["late"] < 1.0, f"KeyboardInterrupt {r['late']:.2f} s after SIGINT"
     assert r["cpu_after"] < 0.05, f"the workers still ran {r['cpu_after']:.2f} s of CPU in the second after Ctrl-C"
