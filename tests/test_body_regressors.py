@@ -1,6 +1,5 @@
-"""Body, frame-body and static regressors and the centroidal momentum against Pinocchio
-(bodyRegressor, frameBodyRegressor, computeStaticRegressor, ccrba,
-computeCentroidalMomentumTimeVariation), and their identities."""
+"""Body, frame-body and static regressors against Pinocchio (bodyRegressor, frameBodyRegressor,
+computeStaticRegressor), and their identities."""
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -59,24 +58,12 @@ def test_static_regressor_matches_pinocchio(panda_pin):
         np.testing.assert_allclose(Y @ pi_s, r.com(q), atol=1e-14)
 
 
-def test_centroidal_momentum_matches_pinocchio(panda_pin):
-    r, model, data = panda_pin
-    mass = r.dynamic_parameters()[9::10].sum()
-    for _ in range(3):
-        q, qd, qdd = _state(r)
-        A = br.centroidal_momentum_matrix(r, q)
-        np.testing.assert_allclose(A, pin.ccrba(model, data, q, qd), atol=1e-13)
-        np.testing.assert_allclose(A[:3], mass * r.jacobian_com(q), atol=1e-13)
-        h, h_dot = br.centroidal_momentum_rate(r, q, qd, qdd)
-        pin.computeCentroidalMomentumTimeVariation(model, data, q, qd, qdd)
-        np.testing.assert_allclose(h, data.hg.vector, atol=1e-13)
-        np.testing.assert_allclose(h_dot, data.dhg.vector, atol=1e-12)
-        np.testing.assert_allclose(h, A @ qd, atol=1e-13)
-        # h_dot by central differences along the motion
-        dt = 1e-6
-        hp = br.centroidal_momentum_rate(r, q + dt * qd + dt**2 / 2 * qdd, qd + dt * qdd, qdd)[0]
-        hm = br.centroidal_momentum_rate(r, q - dt * qd + dt**2 / 2 * qdd, qd - dt * qdd, qdd)[0]
-        np.testing.assert_allclose((hp - hm) / (2 * dt), h_dot, atol=1e-6)
+def test_centroidal_names_are_the_centroidal_modules():
+    # their home is robodyn.centroidal (tests/test_centroidal.py checks them against Pinocchio)
+    from robodyn import centroidal
+
+    assert br.centroidal_momentum_matrix is centroidal.centroidal_momentum_matrix
+    assert br.centroidal_momentum_rate is centroidal.centroidal_momentum_rate
 
 
 def test_batches_answer_in_kind(panda_pin):
@@ -106,5 +93,5 @@ def test_bad_input(panda_pin):
         br.static_regressor(r, np.zeros(6))
     with pytest.raises(rd.ShapeError, match="link: expected a joint index 0..6"):
         br.frame_body_regressor(r, r.qz, r.qz, r.qz, 7)
-    with pytest.raises(rd.ShapeError, match="finite"):
+    with pytest.raises(rd.NonFiniteError, match="finite"):
         br.centroidal_momentum_matrix(r, np.full(7, np.nan))

@@ -32,20 +32,25 @@ def _states(robot, loop, count, seed=0):
     return out
 
 
+def pin_constraints(model, pairs):
+    """Pinocchio CONTACT_3D constraints (LOCAL_WORLD_ALIGNED) between (joint a, point a, joint b,
+    point b) tuples, initialised: (data, constraint models, constraint datas)."""
+    cms, cds = pin.StdVec_RigidConstraintModel(), pin.StdVec_RigidConstraintData()
+    for ja, pa, jb, pb in pairs:
+        cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, ja, pin.SE3(np.eye(3), np.asarray(pa, float)),
+                                      jb, pin.SE3(np.eye(3), np.asarray(pb, float)), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        cms.append(cm)
+        cds.append(cm.createData())
+    data = model.createData()
+    pin.initConstraintDynamics(model, data, cms, cds)
+    return data, cms, cds
+
+
 def _pin(robot, loop):
     model = pin.buildModelFromXML(robot.to_urdf())
     model.gravity.linear = np.array(G)
     ids = [model.getJointId(n) for n in robot.joint_names]
-    ka, kb = loop.link_a, loop.link_b
-    cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, ids[ka], pin.SE3(np.eye(3), np.array(loop.point_a)),
-                                  ids[kb], pin.SE3(np.eye(3), np.array(loop.point_b)), pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-    cms = pin.StdVec_RigidConstraintModel()
-    cms.append(cm)
-    cds = pin.StdVec_RigidConstraintData()
-    cds.append(cm.createData())
-    data = model.createData()
-    pin.initConstraintDynamics(model, data, cms, cds)
-    return model, data, cms, cds
+    return (model, *pin_constraints(model, [(ids[loop.link_a], loop.point_a, ids[loop.link_b], loop.point_b)]))
 
 
 def _pin_q(model, q):
@@ -74,15 +79,7 @@ def _panda_contact():
     p_world = (robot.fk_all(q)[7] @ np.append(p_local, 1.0))[:3]
     loop = cc.LoopClosure(6, p_local, "base", p_world)
     model = pin.buildModelFromXML(robot.to_urdf())
-    cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, model.getJointId(robot.joint_names[6]),
-                                  pin.SE3(np.eye(3), p_local), 0, pin.SE3(np.eye(3), p_world),
-                                  pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-    cms = pin.StdVec_RigidConstraintModel()
-    cms.append(cm)
-    cds = pin.StdVec_RigidConstraintData()
-    cds.append(cm.createData())
-    data = model.createData()
-    pin.initConstraintDynamics(model, data, cms, cds)
+    data, cms, cds = pin_constraints(model, [(model.getJointId(robot.joint_names[6]), p_local, 0, p_world)])
     return robot, q, loop, model, data, cms, cds
 
 

@@ -30,23 +30,31 @@ def panda():
     return r, model, model.createData()
 
 
-def test_matches_pinocchio(panda):
+def _pin_links(panda, frames=(("local", pin.LOCAL), ("world", pin.WORLD))):
+    """Three random states through computeForwardKinematicsDerivatives; for each, every link and
+    frame: (q, qd, qdd, link, our frame name, Pinocchio's frame id, its reference frame)."""
     r, model, data = panda
     for _ in range(3):
         q, qd, qdd = r.random_q(), RNG.normal(size=7), RNG.normal(size=7)
         pin.computeForwardKinematicsDerivatives(model, data, q, qd, qdd)
         for k in range(r.n):
-            fid = model.getFrameId(f"link{k + 1}")
-            for frame, pf in (("local", pin.LOCAL), ("world", pin.WORLD)):
-                dq, dv = pin.getFrameVelocityDerivatives(model, data, fid, pf)
-                ours = velocity_derivatives(r, q, qd, k, frame)
-                np.testing.assert_allclose(ours[0], dq, atol=1e-13)
-                np.testing.assert_allclose(ours[1], dv, atol=1e-13)
-            # Pinocchio's LOCAL_WORLD_ALIGNED: ours less [w x v_m; 0]
-            dq, _ = pin.getFrameVelocityDerivatives(model, data, fid, pin.LOCAL_WORLD_ALIGNED)
-            J = link_jacobian(r, q, k)
-            shift = np.vstack([np.cross(J[3:] @ qd, J[:3].T).T, np.zeros((3, 7))])
-            np.testing.assert_allclose(velocity_derivatives(r, q, qd, k, "world_aligned")[0] - shift, dq, atol=1e-13)
+            for frame, pf in frames:
+                yield q, qd, qdd, k, frame, model.getFrameId(f"link{k + 1}"), pf
+
+
+def test_matches_pinocchio(panda):
+    r, model, data = panda
+    for q, qd, _, k, frame, fid, pf in _pin_links(panda):
+        dq, dv = pin.getFrameVelocityDerivatives(model, data, fid, pf)
+        ours = velocity_derivatives(r, q, qd, k, frame)
+        np.testing.assert_allclose(ours[0], dq, atol=1e-13)
+        np.testing.assert_allclose(ours[1], dv, atol=1e-13)
+    # Pinocchio's LOCAL_WORLD_ALIGNED: ours less [w x v_m; 0]
+    for q, qd, _, k, _, fid, pf in _pin_links(panda, (("world_aligned", pin.LOCAL_WORLD_ALIGNED),)):
+        dq, _ = pin.getFrameVelocityDerivatives(model, data, fid, pf)
+        J = link_jacobian(r, q, k)
+        shift = np.vstack([np.cross(J[3:] @ qd, J[:3].T).T, np.zeros((3, 7))])
+        np.testing.assert_allclose(velocity_derivatives(r, q, qd, k, "world_aligned")[0] - shift, dq, atol=1e-13)
 
 
 @pytest.mark.parametrize("frame", ["local", "world_aligned", "world"])
@@ -84,15 +92,10 @@ def test_acceleration_derivatives_match_pinocchio(panda):
     from robodyn.kinematics_derivatives import acceleration_derivatives
 
     r, model, data = panda
-    for _ in range(3):
-        q, qd, qdd = r.random_q(), RNG.normal(size=7), RNG.normal(size=7)
-        pin.computeForwardKinematicsDerivatives(model, data, q, qd, qdd)
-        for k in range(r.n):
-            fid = model.getFrameId(f"link{k + 1}")
-            for frame, pf in (("local", pin.LOCAL), ("world", pin.WORLD)):
-                theirs = pin.getFrameAccelerationDerivatives(model, data, fid, pf)
-                for ours, ref in zip(acceleration_derivatives(r, q, qd, qdd, k, frame), theirs):
-                    np.testing.assert_allclose(ours, ref, atol=1e-12)
+    for q, qd, qdd, k, frame, fid, pf in _pin_links(panda):
+        theirs = pin.getFrameAccelerationDerivatives(model, data, fid, pf)
+        for ours, ref in zip(acceleration_derivatives(r, q, qd, qdd, k, frame), theirs):
+            np.testing.assert_allclose(ours, ref, atol=1e-12)
 
 
 def test_acceleration_derivatives_on_a_tree_with_a_slide():

@@ -1,6 +1,6 @@
-"""Regressors of single bodies and of the centre of mass, and the centroidal momentum
-(Pinocchio's ``bodyRegressor``, ``frameBodyRegressor``, ``computeStaticRegressor``, ``ccrba`` and
-``computeCentroidalMomentumTimeVariation``), in robodyn's conventions.
+"""Regressors of single bodies and of the centre of mass (Pinocchio's ``bodyRegressor``,
+``frameBodyRegressor``, ``computeStaticRegressor``), in robodyn's conventions; the centroidal
+momentum (``ccrba``) is in :mod:`robodyn.centroidal` (also importable from here).
 
 A body's 10 dynamic parameters are robodyn's ``[XX, XY, XZ, YY, YZ, ZZ, mx, my, mz, m]``
 (inertia about the link-frame origin, first moments m c, mass: ``robot.dynamic_parameters()``);
@@ -28,8 +28,8 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import ShapeError
-from .link_kinematics import (angular_bias, angular_jacobian, link_acceleration, link_twist, point_bias,
-                              point_jacobian)
+from .centroidal import centroidal_momentum_matrix, centroidal_momentum_rate  # noqa: F401  (their home before)
+from .link_kinematics import link_acceleration, link_twist
 
 __all__ = ["body_regressor", "frame_body_regressor", "static_regressor", "centroidal_momentum_matrix",
            "centroidal_momentum_rate", "PINOCCHIO_ORDER"]
@@ -145,77 +145,3 @@ def static_regressor(robot, q):
         return np.hstack([np.column_stack([T[:3, 3], T[:3, :3]]) for T in frames]) / total
 
     return _batch(one, robot, q, names=("q",))
-
-
-def _body_terms(robot, q):
-    """Per body: mass, COM (world), rotational inertia about the COM (world axes)."""
-    P = robot.dynamic_parameters().reshape(-1, 10)
-    out = []
-    for k, T in enumerate(robot.fk_all(q)[1:]):
-        m, h, I_o = P[k, 9], P[k, 6:9], _inertia(P[k])
-        c = h / m if m > 0 else np.zeros(3)
-        I_c = I_o - m * (c @ c * np.eye(3) - np.outer(c, c))
-        R = T[:3, :3]
-        out.append((m, T[:3, :3] @ c + T[:3, 3], R @ I_c @ R.T))
-    return out
-
-
-def centroidal_momentum_matrix(robot, q):
-    """A_G (6, n) with the centroidal momentum h_G = [linear; angular about the COM] = A_G q_dot,
-    world axes (Orin & Goswami 2008; Pinocchio's ``ccrba``). Fixed-base robots only (robodyn has no
-    floating base). Batches (N, n) answer (N, 6, n).
-
-    >>> import numpy as np, robodyn as rd
-    >>> from robodyn.body_regressors import centroidal_momentum_matrix
-    >>> r = rd.models.panda()
-    >>> A = centroidal_momentum_matrix(r, r.qz)
-    >>> mass = r.dynamic_parameters()[9::10].sum()
-    >>> bool(np.allclose(A[:3], mass * r.jacobian_com(r.qz)))      # linear part: M J_com
-    True
-    """
-    def one(qk):
-        axes = robot.joint_axes_world(qk)
-        bodies = _body_terms(robot, qk)
-        G = robot.com(qk)
-        A = np.zeros((6, robot.n))
-        for k, (m, c, I_c) in enumerate(bodies):
-            Jv, Jw = point_jacobian(robot, qk, k, c, axes), angular_jacobian(robot, qk, k, axes)
-            A[:3] += m * Jv
-            A[3:] += m * np.cross(c - G, Jv.T).T + I_c @ Jw
-        return A
-
-    return _batch(one, robot, q, names=("q",))
-
-
-def centroidal_momentum_rate(robot, q, qd, qdd):
-    """(h_G (6,), h_G_dot (6,)): the centroidal momentum and its time derivative
-    h_G_dot = A_G q_dd + A_G_dot q_dot (Pinocchio's ``computeCentroidalMomentumTimeVariation``,
-    ``data.hg`` and ``data.dhg``). Batches answer (N, 6) each.
-
-    >>> import numpy as np, robodyn as rd
-    >>> from robodyn.body_regressors import centroidal_momentum_rate
-    >>> r = rd.models.panda()
-    >>> h, h_dot = centroidal_momentum_rate(r, r.qz, np.zeros(7), np.zeros(7))
-    >>> float(np.abs(h).max()), float(np.abs(h_dot).max())
-    (0.0, 0.0)
-    """
-    def one(qk, qdk, qddk):
-        axes = robot.joint_axes_world(qk)
-        G = robot.com(qk)
-        h, h_dot = np.zeros(6), np.zeros(6)
-        bodies = _body_terms(robot, qk)
-        for k, (m, c, I_c) in enumerate(bodies):
-            Jv, Jw = point_jacobian(robot, qk, k, c, axes), angular_jacobian(robot, qk, k, axes)
-            v = Jv @ qdk
-            w = Jw @ qdk
-            a = Jv @ qddk + point_bias(robot, qk, qdk, k, c, axes)
-            w_dot = Jw @ qddk + angular_bias(robot, qk, qdk, k, axes)
-            h[:3] += m * v
-            h[3:] += m * np.cross(c - G, v) + I_c @ w
-            h_dot[:3] += m * a
-            # d/dt [m (c - G) x v + I_c w]; (dG/dt) x m v sums to zero over the bodies
-            h_dot[3:] += m * np.cross(c - G, a) + I_c @ w_dot + np.cross(w, I_c @ w)
-        return np.concatenate([h, h_dot])
-
-    out = _batch(one, robot, q, qd, qdd, names=("q", "qd", "qdd"))
-    return out[..., :6], out[..., 6:]

@@ -39,12 +39,12 @@ import numpy as np
 
 from .errors import RangeError, ShapeError, SingularError
 from .link_kinematics import point_bias, point_jacobian
-from .mechanism import FiveBar
+from .mechanism import DeltaRobot, FiveBar, StewartPlatform
 from .robot import JointSpec, Robot
-from .spatial import trans
+from .spatial import roty, rotz, trans, transform
 
-__all__ = ["LoopClosure", "forward_dynamics", "inverse_dynamics", "impulse_dynamics", "simulate",
-           "ConstrainedRun", "five_bar"]
+__all__ = ["LoopClosure", "close", "prescribed_motion", "forward_dynamics", "inverse_dynamics", "impulse_dynamics",
+           "simulate", "ConstrainedRun", "five_bar", "delta", "stewart_gough"]
 
 _AXES = {"x": 0, "y": 1, "z": 2}
 
@@ -93,56 +93,71 @@ class LoopClosure:
             raise RangeError(f"LoopClosure: link index expected -1 (the base) .. {robot.n - 1}, got {link}")
         return k
 
-    def _points(self, robot, q):
-        frames = robot.fk_all(q)
+    def _points(self, robot, frames):
         ka, kb = self._link(robot, self.link_a), self._link(robot, self.link_b)
         pa = frames[ka + 1] @ np.append(np.asarray(self.point_a, float), 1.0)
         pb = frames[kb + 1] @ np.append(np.asarray(self.point_b, float), 1.0)
         return ka, pa[:3], kb, pb[:3]
 
+    def _terms(self, robot, q, qd, frames, axes):
+        """(phi, J_c, gamma) from the frames and world axes at q (gamma None without qd)."""
+        ka, pa, kb, pb = self._points(robot, frames)
+        J = point_jacobian(robot, q, ka, pa, axes) - point_jacobian(robot, q, kb, pb, axes)
+        gamma = None if qd is None else (point_bias(robot, q, qd, ka, pa, axes)
+                                         - point_bias(robot, q, qd, kb, pb, axes))[self.rows]
+        return (pa - pb)[self.rows], J[self.rows], gamma
+
     def residual(self, robot, q) -> np.ndarray:
         """phi(q) (m,): point a minus point b in the world frame, the constrained rows [m]."""
-        _, pa, _, pb = self._points(robot, q)
+        _, pa, _, pb = self._points(robot, robot.fk_all(q))
         return (pa - pb)[self.rows]
 
     def jacobian(self, robot, q) -> np.ndarray:
         """J_c = d phi / dq (m, n)."""
-        ka, pa, kb, pb = self._points(robot, q)
-        axes = robot.joint_axes_world(q)
-        J = point_jacobian(robot, q, ka, pa, axes) - point_jacobian(robot, q, kb, pb, axes)
-        return J[self.rows]
+        return self._terms(robot, q, None, robot.fk_all(q), robot.joint_axes_world(q))[1]
 
     def bias(self, robot, q, qd) -> np.ndarray:
         """gamma = J_c_dot q_dot (m,): the loop's relative acceleration when q_dd = 0."""
-        ka, pa, kb, pb = self._points(robot, q)
-        axes = robot.joint_axes_world(q)
-        g = point_bias(robot, q, qd, ka, pa, axes) - point_bias(robot, q, qd, kb, pb, axes)
-        return g[self.rows]
+        return self._terms(robot, q, qd, robot.fk_all(q), robot.joint_axes_world(q))[2]
 
     def close(self, robot, q, free=None, tol=1e-12, max_iter=50) -> np.ndarray:
         """q with the loop closed: Gauss-Newton on phi over the joints in ``free`` (default:
-        the passive joints, ``~robot.active``), the others kept. Raises SingularError when it
-        does not converge (the actuated values admit no closed loop)."""
-        q = np.array(q, dtype=float)
-        free = np.flatnonzero(~np.asarray(robot.active, bool)) if free is None else np.asarray(free)
-        for _ in range(max_iter):
-            phi = self.residual(robot, q)
-            if np.linalg.norm(phi) < tol:
-                return q
-            step = np.linalg.lstsq(self.jacobian(robot, q)[:, free], -phi, rcond=None)[0]
-            q[free] += step
-        raise SingularError(f"LoopClosure.close: the loop did not close (|phi| = {np.linalg.norm(phi):.3g} m "
-                            f"after {max_iter} steps): the given joint values admit no assembly")
+        the passive joints, ``~robot.active``), the others kept (:func:`close` for several
+        loops). Raises SingularError when it does not converge (the actuated values admit no
+        closed loop)."""
+        return close(robot, q, [self], free, tol, max_iter)
+
+
+def close(robot, q, constraints, free=None, tol=1e-12, max_iter=50) -> np.ndarray:
+    """q (n,) with every loop of ``constraints`` closed: Gauss-Newton on the stacked phi over the
+    joints in ``free`` (default: the passive joints, ``~robot.active``), the others kept as given.
+    Raises SingularError when it does not converge (the given joint values admit no assembly).
+
+    >>> import numpy as np, robodyn as rd
+    >>> robot, loops = rd.closed_chain.delta()
+    >>> q = robot.home.copy(); q[2] -= 0.05                 # the platform 5 cm lower
+    >>> q = rd.closed_chain.close(robot, q, loops, free=range(3, 12))
+    >>> bool(np.abs(np.concatenate([c.residual(robot, q) for c in loops])).max() < 1e-12)
+    True
+    """
+    q = np.array(q, dtype=float)
+    free = np.flatnonzero(~np.asarray(robot.active, bool)) if free is None else np.asarray(list(free), int)
+    for _ in range(max_iter):
+        phi, Jc, _ = _stack(robot, q, None, constraints)
+        if np.linalg.norm(phi) < tol:
+            return q
+        q[free] += np.linalg.lstsq(Jc[:, free], -phi, rcond=None)[0]
+    raise SingularError(f"closed_chain.close: the loops did not close (|phi| = {np.linalg.norm(phi):.3g} m "
+                        f"after {max_iter} steps): the given joint values admit no assembly")
 
 
 def _stack(robot, q, qd, constraints):
     """phi (m,), J_c (m, n), gamma (m,) of every constraint stacked."""
     if not constraints:
         raise RangeError("closed_chain: expected at least one LoopClosure, got none")
-    phi = np.concatenate([c.residual(robot, q) for c in constraints])
-    Jc = np.vstack([c.jacobian(robot, q) for c in constraints])
-    gamma = np.concatenate([c.bias(robot, q, qd) for c in constraints]) if qd is not None else None
-    return phi, Jc, gamma
+    frames, axes = robot.fk_all(q), robot.joint_axes_world(q)
+    phi, Jc, gamma = zip(*(c._terms(robot, q, qd, frames, axes) for c in constraints))
+    return np.concatenate(phi), np.vstack(Jc), None if qd is None else np.concatenate(gamma)
 
 
 def _kkt_solve(M, Jc, top, bottom, what):
@@ -366,3 +381,175 @@ def five_bar(fivebar=None, mass=(0.3, 0.4), gravity=(0.0, 0.0, -9.81)):
     robot.gravity = gravity
     loop = LoopClosure(1, (fb.l2[0], 0.0, 0.0), 3, (fb.l2[1], 0.0, 0.0), axes="xy")
     return robot, loop
+
+
+def prescribed_motion(robot, constraints, joints, q, qd, qdd, q_start):
+    """The whole tree's motion (q, q_dot, q_dd) for a prescribed motion of the joints ``joints``
+    (indices), e.g. a platform trajectory: each row closes the loops by Gauss-Newton on the other
+    joints from the previous row (the first from ``q_start`` (n,)), then solves
+    ``J_c q_dot = 0`` and ``J_c q_dd = -gamma`` for their rates. ``q``, ``qd``, ``qdd`` are (k,) or
+    (T, k) for k prescribed joints; the answers are (n,) or (T, n). Raises SingularError where
+    the other joints' rates are not determined (a serial singularity of the mechanism).
+
+    >>> import numpy as np, robodyn as rd
+    >>> robot, loops = rd.closed_chain.delta()
+    >>> p = robot.home[:3] + [0.05, 0.0, 0.0]                   # the platform 5 cm aside, moving
+    >>> q, qd, qdd = rd.closed_chain.prescribed_motion(robot, loops, [0, 1, 2], p, [0.1, 0.0, 0.0],
+    ...                                                [0.0, 0.0, 0.0], robot.home)
+    >>> bool(np.abs(np.vstack([c.jacobian(robot, q) for c in loops]) @ qd).max() < 1e-12)
+    True
+    """
+    given = np.asarray(list(joints), int)
+    if given.ndim != 1 or given.size == 0 or given.min() < 0 or given.max() >= robot.n or len(set(given)) != given.size:
+        raise RangeError(f"joints: expected distinct joint indices 0..{robot.n - 1}, got {joints!r}")
+    free = np.setdiff1d(np.arange(robot.n), given)
+    arrs = [np.asarray(x, dtype=float) for x in (q, qd, qdd)]
+    if any(a.shape != arrs[0].shape for a in arrs) or arrs[0].shape[-1:] != (given.size,) or arrs[0].ndim not in (1, 2):
+        raise ShapeError(f"q, qd, qdd: expected the same shape ({given.size},) or (T, {given.size}), got "
+                         f"{', '.join(str(a.shape) for a in arrs)}")
+    if not all(np.all(np.isfinite(a)) for a in arrs):
+        raise ShapeError("q, qd, qdd: values must be finite")
+    rows = [np.atleast_2d(a) for a in arrs]
+    out = np.empty((3, rows[0].shape[0], robot.n))
+    qk = _rows(q_start, robot.n, "q_start").astype(float)
+    for k, (qg, qdg, qddg) in enumerate(zip(*rows)):
+        qk = qk.copy()
+        qk[given] = qg
+        qk = close(robot, qk, constraints, free)
+        _, Jc, _ = _stack(robot, qk, None, constraints)
+        Jf = Jc[:, free]
+        if np.linalg.matrix_rank(Jf) < free.size:
+            raise SingularError(f"prescribed_motion: row {k}: the {free.size} other joints' rates are not determined "
+                                "by the loops here (a serial singularity, or not as many loop rows as other joints)")
+        qdk = np.zeros(robot.n)
+        qdk[given] = qdg
+        qdk[free] = np.linalg.lstsq(Jf, -Jc[:, given] @ qdg, rcond=None)[0]
+        gamma = _stack(robot, qk, qdk, constraints)[2]
+        qddk = np.zeros(robot.n)
+        qddk[given] = qddg
+        qddk[free] = np.linalg.lstsq(Jf, -gamma - Jc[:, given] @ qddg, rcond=None)[0]
+        out[:, k] = qk, qdk, qddk
+    return tuple(o if arrs[0].ndim == 2 else o[0] for o in out)
+
+
+def _rod(name, kind, axis, origin, parent, m, com, length, active=False, qlim=None):
+    """A joint carrying a uniform slender rod of mass m [kg] and length [m] whose COM is ``com``
+    (body frame) and whose long axis is the largest component of ``com`` (inertia m l^2 / 12
+    across it)."""
+    along = int(np.argmax(np.abs(com))) if np.any(com) else 2
+    inertia = np.full(3, m * length**2 / 12)
+    inertia[along] = 1e-6 * m
+    return JointSpec(name, kind, origin=origin, axis=axis, parent=parent, mass=m, com=com,
+                     inertia=np.diag(inertia), active=active, qlim=qlim)
+
+
+def _platform_chain(names, mass, inertia):
+    """The passive joints carrying a platform (robodyn has no free-flyer joint): prismatic x, y,
+    z from the base, then revolutes about the successive x, y, z (``names`` of length 3 or 6);
+    the last joint's body is the platform, its frame at the platform pose."""
+    kinds = [("P", (1, 0, 0)), ("P", (0, 1, 0)), ("P", (0, 0, 1)), ("R", (1, 0, 0)), ("R", (0, 1, 0)), ("R", (0, 0, 1))]
+    joints = []
+    for k, name in enumerate(names):
+        last = k == len(names) - 1
+        joints.append(JointSpec(name, kinds[k][0], axis=kinds[k][1],
+                                parent="base" if k == 0 else names[k - 1], mass=mass if last else 0.0,
+                                inertia=np.diag(inertia) if last else None, active=False))
+    return joints
+
+
+def delta(robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0, 0.0, -9.81)):
+    """A Delta robot (:class:`robodyn.mechanism.DeltaRobot`, default ``flexpicker_like()``) as a
+    tree of three serial legs and a platform, plus three loop closures: ``(robot, loops)``.
+
+    Joints (12): ``platform_x, platform_y, platform_z`` (q1..q3, passive prismatic: the platform
+    centre p [m], as ``DeltaRobot.fk``; the three parallelograms keep the platform's
+    orientation fixed, which is exactly a translation joint), then per arm i = 1, 2, 3
+    ``theta<i>`` (actuated, about t_i at B_i, the angle of ``DeltaRobot``), ``elbow<i>_swing``
+    (about t_i at the elbow A_i) and ``elbow<i>_tilt`` (perpendicular: a universal joint). The
+    forearm parallelogram is one slender rod of the pair's mass from A_i to P_i; loop i ties its
+    end to the platform point r u_i (a spherical pair, "xyz"). ``mass = (upper arm, forearm,
+    platform)`` [kg]; arms are uniform rods (COM at mid-length). ``robot.home`` is the assembled
+    configuration at the actuated angles ``theta`` [rad].
+
+    >>> import numpy as np, robodyn as rd
+    >>> robot, loops = rd.closed_chain.delta()
+    >>> robot.n, len(loops), robot.structure[:3]
+    (12, 3, 'PPP')
+    """
+    d = DeltaRobot.flexpicker_like() if robot is None else robot
+    m_arm, m_fore, m_plat = (float(v) for v in np.broadcast_to(np.asarray(mass, dtype=float), (3,)))
+    if not min(m_arm, m_fore, m_plat) >= 0:
+        raise RangeError(f"mass: expected three masses >= 0 [kg], got {mass!r}")
+    th = d._theta(theta)
+    home = d.fk(th)
+    joints = _platform_chain(["platform_x", "platform_y", "platform_z"], m_plat,
+                             m_plat * d.r**2 * np.array([0.25, 0.25, 0.5]))
+    loops = []
+    for i in range(3):
+        frame = transform(rotz(d.phi[i]), d.B[i])
+        # the rod at theta seen from the upper arm: the elbow frame's z axis points along it
+        rod = (roty(th[i]).T @ rotz(d.phi[i]).T) @ (home + d.r * d.u[i] - d.elbows(th)[i])
+        swing = transform(roty(np.arctan2(rod[0], rod[2])), [d.L, 0.0, 0.0])
+        joints += [_rod(f"theta{i + 1}", "R", (0, 1, 0), frame, "base", m_arm, (d.L / 2, 0, 0), d.L, active=True),
+                   JointSpec(f"elbow{i + 1}_swing", "R", origin=swing, axis=(0, 1, 0), active=False),
+                   _rod(f"elbow{i + 1}_tilt", "R", (1, 0, 0), None, None, m_fore, (0, 0, d.l / 2), d.l)]
+        loops.append(LoopClosure(f"elbow{i + 1}_tilt", (0.0, 0.0, d.l), "platform_z", d.r * d.u[i]))
+    q_home = np.zeros(12)
+    q_home[:3], q_home[3::3] = home, th
+    out = Robot.from_joints(joints, name=d.name, configs={"home": q_home})
+    out.gravity = gravity
+    return out, loops
+
+
+def stewart_gough(platform=None, mass=(1.5, 1.0, 10.0), gravity=(0.0, 0.0, -9.81)):
+    """A 6-UPS Stewart-Gough platform (:class:`robodyn.mechanism.StewartPlatform`, default
+    ``symmetric()``) as a tree of six serial legs and the platform, plus six loop closures:
+    ``(robot, loops)``.
+
+    Joints (24): ``platform_x, _y, _z`` (prismatic) and ``platform_rx, _ry, _rz`` (revolutes
+    about the successive axes: the platform pose T = trans(x, y, z) Rx Ry Rz): the
+    platform's six freedoms as passive joints (robodyn has no free-flyer joint); then per leg
+    i = 1..6 ``leg<i>_u1``, ``leg<i>_u2`` (a universal joint at the base point b_i, axes across
+    the leg at home) carrying the cylinder, and ``leg<i>`` (actuated prismatic along the leg:
+    q = the leg length rho_i [m] of ``StewartPlatform.ik``) carrying the piston, whose frame
+    origin is the leg's upper end; loop i ties it to the platform point p_i (a spherical joint).
+    ``mass = (cylinder, piston, platform)`` [kg]: cylinder and piston are uniform rods of length
+    rho_min (cylinder up from b_i, piston down from the upper end), the platform a disc.
+    ``robot.home`` is the platform's home pose, assembled.
+
+    >>> import numpy as np, robodyn as rd
+    >>> robot, loops = rd.closed_chain.stewart_gough()
+    >>> robot.n, len(loops), robot.structure[:6]
+    (24, 6, 'PPPRRR')
+    """
+    sp = StewartPlatform.symmetric() if platform is None else platform
+    m_cyl, m_pis, m_plat = (float(v) for v in np.broadcast_to(np.asarray(mass, dtype=float), (3,)))
+    if not min(m_cyl, m_pis, m_plat) >= 0:
+        raise RangeError(f"mass: expected three masses >= 0 [kg], got {mass!r}")
+    legs = sp.legs(sp.home)
+    rho = np.linalg.norm(legs, axis=1)
+    stroke = float(sp.leg_range[0]) if sp.leg_range else 0.5 * float(rho.min())
+    radius = float(np.mean(np.linalg.norm(sp.p, axis=1)))
+    names = ["platform_x", "platform_y", "platform_z", "platform_rx", "platform_ry", "platform_rz"]
+    joints = _platform_chain(names, m_plat, m_plat * radius**2 * np.array([0.25, 0.25, 0.5]))
+    loops = []
+    for i in range(6):
+        z = legs[i] / rho[i]
+        x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross(z, [1.0, 0.0, 0.0])
+        x /= np.linalg.norm(x)
+        frame = transform(np.column_stack([x, np.cross(z, x), z]), sp.b[i])
+        joints += [JointSpec(f"leg{i + 1}_u1", "R", origin=frame, axis=(1, 0, 0), parent="base", active=False),
+                   _rod(f"leg{i + 1}_u2", "R", (0, 1, 0), None, None, m_cyl, (0, 0, stroke / 2), stroke),
+                   _rod(f"leg{i + 1}", "P", (0, 0, 1), None, None, m_pis, (0, 0, -stroke / 2), stroke, active=True,
+                        qlim=sp.leg_range)]
+        loops.append(LoopClosure(f"leg{i + 1}", (0.0, 0.0, 0.0), "platform_rz", sp.p[i]))
+    q_home = np.zeros(24)
+    q_home[:3], q_home[3:6], q_home[8::3] = sp.home[:3, 3], _xyz_angles(sp.home[:3, :3]), rho
+    out = Robot.from_joints(joints, name=sp.name, configs={"home": q_home})
+    out.gravity = gravity
+    return out, loops
+
+
+def _xyz_angles(R):
+    """(a, b, c) with R = Rx(a) Ry(b) Rz(c)."""
+    return np.array([np.arctan2(-R[1, 2], R[2, 2]), np.arcsin(np.clip(R[0, 2], -1, 1)), np.arctan2(-R[0, 1], R[0, 0])])

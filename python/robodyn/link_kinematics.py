@@ -20,7 +20,8 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["support", "point_jacobian", "angular_jacobian", "point_bias", "angular_bias", "angular_velocity",
+__all__ = ["support", "point_jacobian", "angular_jacobian", "point_jacobian_dot", "angular_jacobian_dot", "point_bias",
+           "angular_bias", "angular_velocity",
            "link_twist", "link_acceleration", "link_jacobian", "link_hessian"]
 
 
@@ -45,7 +46,7 @@ def point_jacobian(robot, q, link: int, point_world, axes=None) -> np.ndarray:
     J = np.zeros((3, robot.n), dtype=np.result_type(p, axes))
     for j in support(robot.parents, link):
         o, a = axes[j]
-        J[:, j] = np.cross(a, p - o) if types[j] == "R" else a
+        J[:, j] = _cross(a, p - o) if types[j] == "R" else a
     return J
 
 
@@ -64,35 +65,58 @@ def angular_velocity(robot, q, qd, link: int, axes=None) -> np.ndarray:
     return angular_jacobian(robot, q, link, axes) @ (np.asarray(qd) + 0.0)
 
 
-def point_bias(robot, q, qd, link: int, point_world, axes=None) -> np.ndarray:
-    """J_dot q_dot (3,) [m/s^2] of a point fixed on the body of joint ``link``: its acceleration
-    when q_dd = 0."""
+def _cross(a, b):
+    """a x b for two 3-vectors (np.cross is slow on one pair)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def point_jacobian_dot(robot, q, qd, link: int, point_world, axes=None) -> np.ndarray:
+    """J_dot (3, n) of :func:`point_jacobian` for a point fixed on the body of joint ``link``:
+    column j is ``a_j_dot x (p - o_j) + a_j x (v_p - v_o_j)`` (revolute) or ``a_j_dot`` (prismatic),
+    with ``a_j_dot = w_par x a_j``; w_par and v_o_j (o_j moving with the parent) are summed along
+    the support, root first."""
     axes, types = _axes(robot, q, axes), robot.joint_types
     qd = np.asarray(qd) + 0.0
     p = np.asarray(point_world) + 0.0
     v_p = point_jacobian(robot, q, link, p, axes) @ qd
-    acc = np.zeros(3, dtype=np.result_type(v_p, axes))
-    for j in support(robot.parents, link):
+    J_dot = np.zeros((3, robot.n), dtype=np.result_type(v_p, axes))
+    w_par = np.zeros(3, dtype=J_dot.dtype)
+    chain = support(robot.parents, link)
+    for idx, j in enumerate(chain):
         o, a = axes[j]
-        par = robot.parents[j]
-        a_dot = np.cross(angular_velocity(robot, q, qd, par, axes), a)
+        a_dot = _cross(w_par, a)
         if types[j] == "R":
-            v_o = point_jacobian(robot, q, par, o, axes) @ qd
-            acc += (np.cross(a_dot, p - o) + np.cross(a, v_p - v_o)) * qd[j]
+            v_o = sum(((_cross(axes[i][1], o - axes[i][0]) if types[i] == "R" else axes[i][1]) * qd[i]
+                       for i in chain[:idx]), np.zeros(3))
+            J_dot[:, j] = _cross(a_dot, p - o) + _cross(a, v_p - v_o)
+            w_par = w_par + a * qd[j]
         else:
-            acc += a_dot * qd[j]
-    return acc
+            J_dot[:, j] = a_dot
+    return J_dot
+
+
+def point_bias(robot, q, qd, link: int, point_world, axes=None) -> np.ndarray:
+    """J_dot q_dot (3,) [m/s^2] of a point fixed on the body of joint ``link``: its acceleration
+    when q_dd = 0."""
+    return point_jacobian_dot(robot, q, qd, link, point_world, axes) @ (np.asarray(qd) + 0.0)
+
+
+def angular_jacobian_dot(robot, q, qd, link: int, axes=None) -> np.ndarray:
+    """J_w_dot (3, n) of :func:`angular_jacobian`: column j is ``w_par x a_j`` (revolute)."""
+    axes, types = _axes(robot, q, axes), robot.joint_types
+    qd = np.asarray(qd) + 0.0
+    J_dot = np.zeros((3, robot.n), dtype=np.result_type(qd, axes))
+    w_par = np.zeros(3, dtype=J_dot.dtype)
+    for j in support(robot.parents, link):
+        if types[j] == "R":
+            J_dot[:, j] = _cross(w_par, axes[j][1])
+            w_par = w_par + axes[j][1] * qd[j]
+    return J_dot
 
 
 def angular_bias(robot, q, qd, link: int, axes=None) -> np.ndarray:
     """J_w_dot q_dot (3,): the body's angular acceleration when q_dd = 0."""
-    axes, types = _axes(robot, q, axes), robot.joint_types
-    qd = np.asarray(qd) + 0.0
-    out = np.zeros(3, dtype=np.result_type(qd, axes))
-    for j in support(robot.parents, link):
-        if types[j] == "R":
-            out += np.cross(angular_velocity(robot, q, qd, robot.parents[j], axes), axes[j][1]) * qd[j]
-    return out
+    return angular_jacobian_dot(robot, q, qd, link, axes) @ (np.asarray(qd) + 0.0)
 
 
 def link_twist(robot, q, qd, link: int):
