@@ -65,8 +65,9 @@ def _pin_delta(theta):
         j1 = model.addJoint(0, pin.JointModelRY(), pin.SE3(rotz(d.phi[i]), d.B[i]), f"theta{i + 1}")
         model.appendBodyToJoint(j1, _rod(m_arm, [d.L / 2, 0, 0], d.L), pin.SE3.Identity())
         rod = roty(theta[i]).T @ rotz(d.phi[i]).T @ (p + d.r * d.u[i] - d.elbows(theta)[i])
-        j2 = model.addJoint(j1, pin.JointModelRY(), pin.SE3(roty(np.arctan2(rod[0], rod[2])), np.array([d.L, 0, 0])))
-        j3 = model.addJoint(j2, pin.JointModelRX(), pin.SE3.Identity())
+        j2 = model.addJoint(j1, pin.JointModelRY(), pin.SE3(roty(np.arctan2(rod[0], rod[2])), np.array([d.L, 0, 0])),
+                            f"swing{i + 1}")
+        j3 = model.addJoint(j2, pin.JointModelRX(), pin.SE3.Identity(), f"tilt{i + 1}")
         model.appendBodyToJoint(j3, _rod(m_fore, [0, 0, d.l / 2], d.l), pin.SE3.Identity())
         pairs.append((j3, [0, 0, d.l], jp, d.r * d.u[i]))
     return (model, *pin_constraints(model, pairs))
@@ -86,10 +87,10 @@ def _pin_stewart():
         z = leg / np.linalg.norm(leg)
         x = np.cross([0.0, 1.0, 0.0], z)
         x /= np.linalg.norm(x)
-        j1 = model.addJoint(0, pin.JointModelRX(), pin.SE3(np.column_stack([x, np.cross(z, x), z]), sp.b[i]))
-        j2 = model.addJoint(j1, pin.JointModelRY(), pin.SE3.Identity())
+        j1 = model.addJoint(0, pin.JointModelRX(), pin.SE3(np.column_stack([x, np.cross(z, x), z]), sp.b[i]), f"u{i}")
+        j2 = model.addJoint(j1, pin.JointModelRY(), pin.SE3.Identity(), f"v{i}")
         model.appendBodyToJoint(j2, _rod(m_cyl, [0, 0, stroke / 2], stroke), pin.SE3.Identity())
-        j3 = model.addJoint(j2, pin.JointModelPZ(), pin.SE3.Identity())
+        j3 = model.addJoint(j2, pin.JointModelPZ(), pin.SE3.Identity(), f"leg{i}")
         model.appendBodyToJoint(j3, _rod(m_pis, [0, 0, -stroke / 2], stroke), pin.SE3.Identity())
         pairs.append((j3, np.zeros(3), jp, sp.p[i]))
     return (model, *pin_constraints(model, pairs))
@@ -139,8 +140,8 @@ def test_delta_inverse_dynamics_against_pinocchio(delta):
     model, data, cms, cds = _pin_delta(robot.home[3::3])
     for k in range(len(t)):
         a = pin.constraintDynamics(model, data, q[k], qd[k], tau[k], cms, cds, PROX)
-        np.testing.assert_allclose(a, qdd[k], rtol=0, atol=1e-8 * np.abs(qdd[k]).max())
-        np.testing.assert_allclose(data.lambda_c, lam[k], rtol=0, atol=1e-8 * np.abs(lam[k]).max())
+        np.testing.assert_allclose(a, qdd[k], rtol=0, atol=1e-12 * np.abs(qdd[k]).max())
+        np.testing.assert_allclose(data.lambda_c, lam[k], rtol=0, atol=1e-12 * np.abs(lam[k]).max())
     assert np.abs(tau).max() > 5.0                      # real torques [N m], gravity and motion
 
 
@@ -177,7 +178,7 @@ def test_delta_simulation_balances_energy_and_keeps_the_loops(delta):
     work = np.sum((power[1:] + power[:-1]) / 2) * 2e-3                    # actuator work [J]
     gain = run.energy[-1] - run.energy[0]
     assert abs(work) > 0.05
-    assert abs(gain - work) < 1e-3 * abs(work)
+    assert abs(gain - work) < 1e-4 * abs(work)
     lam_power = [lam @ (np.vstack([c.jacobian(robot, qk) for c in loops]) @ qdk)
                  for qk, qdk, lam in zip(run.q, run.qd, run.lam)]
     assert np.abs(lam_power).max() < 1e-6 * np.abs(power).max()          # constraint forces do no work
@@ -204,13 +205,13 @@ def test_stewart_inverse_dynamics_against_pinocchio(stewart):
         qp, vp = _free_flyer_state(robot, q[k], qd[k])
         a = pin.constraintDynamics(model, data, np.concatenate([qp, q[k, 6:]]), np.concatenate([vp, qd[k, 6:]]),
                                    np.concatenate([np.zeros(6), tau[k, 6:]]), cms, cds, PROX)
-        np.testing.assert_allclose(a[6:], qdd[k, 6:], rtol=0, atol=1e-8 * np.abs(qdd[k]).max())
-        np.testing.assert_allclose(data.lambda_c, lam[k], rtol=0, atol=1e-8 * np.abs(lam[k]).max())
+        np.testing.assert_allclose(a[6:], qdd[k, 6:], rtol=0, atol=1e-12 * np.abs(qdd[k]).max())
+        np.testing.assert_allclose(data.lambda_c, lam[k], rtol=0, atol=1e-12 * np.abs(lam[k]).max())
         # the platform's acceleration: Pinocchio's local spatial one against ours
         R = robot.fk_all(q[k])[6][:3, :3]
         acc, w_dot = link_acceleration(robot, q[k], qd[k], qdd[k], 5)
-        np.testing.assert_allclose(a[3:6], R.T @ w_dot, atol=1e-8 * np.abs(qdd[k]).max())
-        np.testing.assert_allclose(a[:3] + np.cross(vp[3:], vp[:3]), R.T @ acc, atol=1e-8 * np.abs(qdd[k]).max())
+        np.testing.assert_allclose(a[3:6], R.T @ w_dot, atol=1e-12 * np.abs(qdd[k]).max())
+        np.testing.assert_allclose(a[:3] + np.cross(vp[3:], vp[:3]), R.T @ acc, atol=1e-12 * np.abs(qdd[k]).max())
     assert np.abs(tau[:, 8::3]).max() > 10.0            # leg forces [N]
 
 
@@ -242,7 +243,7 @@ def test_stewart_simulation_balances_energy_and_keeps_the_loops(stewart):
     power = np.einsum("ij,j->i", run.qd, tau)
     work = np.sum((power[1:] + power[:-1]) / 2) * 2e-3
     assert abs(work) > 1e-3
-    assert abs(run.energy[-1] - run.energy[0] - work) < 1e-3 * abs(work)
+    assert abs(run.energy[-1] - run.energy[0] - work) < 1e-4 * abs(work)
     assert np.ptp(run.q[:, 8]) > 1e-3                                     # leg 1 moved [m]
 
 

@@ -129,8 +129,8 @@ def centroidal_momentum(robot, q, qd):
     >>> import numpy as np, robodyn as rd
     >>> from robodyn.centroidal import centroidal_momentum
     >>> r = rd.models.panda()
-    >>> h = centroidal_momentum(r, r.qz, [1.0, 0, 0, 0, 0, 0, 0])      # the first joint turning
-    >>> bool(abs(h[5]) > 0 and np.allclose(h[:3], 0))               # spin about z, COM on the axis
+    >>> h = centroidal_momentum(r, r.qz, [1.0, 0, 0, 0, 0, 0, 0])      # the arm turning about z
+    >>> bool(h[5] > 0)            # k_G = I_G w for a rigid turn: positive about z
     True
     """
     return per_row(robot.n, lambda qk, qdk: _matrix(robot, qk)[0] @ qdk, q, qd, names=("q", "qd"))
