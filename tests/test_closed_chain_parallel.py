@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+import robodyn as rd
 from robodyn import closed_chain as cc
 from robodyn.link_kinematics import link_acceleration, link_twist
 from robodyn.mechanism import DeltaRobot, StewartPlatform
@@ -249,11 +250,13 @@ def test_stewart_simulation_balances_energy_and_keeps_the_loops(stewart):
 
 def test_singular_and_bad_input(delta):
     robot, loops, _, _ = delta
-    with pytest.raises(Exception, match="joints"):
+    with pytest.raises(rd.RangeError, match="distinct joint indices"):
         cc.prescribed_motion(robot, loops, [0, 0, 1], np.zeros(3), np.zeros(3), np.zeros(3), robot.home)
-    with pytest.raises(Exception, match="q, qd, qdd"):
+    with pytest.raises(rd.ShapeError, match="q, qd, qdd"):
         cc.prescribed_motion(robot, loops, [0, 1, 2], np.zeros(3), np.zeros(2), np.zeros(3), robot.home)
-    with pytest.raises(Exception, match="admit no assembly"):     # the platform out of reach
+    with pytest.raises(rd.SingularError, match="admit no assembly"):     # the platform out of reach
         cc.prescribed_motion(robot, loops, [0, 1, 2], [0.0, 0.0, -3.0], np.zeros(3), np.zeros(3), robot.home)
-    with pytest.raises(Exception, match="mass"):
+    with pytest.raises(rd.RangeError, match="mass"):
         cc.delta(mass=(-1, 0, 0))
+    with pytest.raises(rd.RangeError, match="mass"):
+        cc.stewart_gough(mass=(1, np.nan, 1))

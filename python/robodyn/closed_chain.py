@@ -23,6 +23,12 @@ Inverse dynamics of a parallel robot (only some joints driven): the tree's torqu
 ``tau_tree = RNEA(q, q_dot, q_dd)`` must equal ``S_a^T tau_a + J_c^T lambda``; solved for the
 actuated torques ``tau_a`` and ``lambda`` together.
 
+Parallel robots of :mod:`robodyn.mechanism` as trees of legs plus loops: :func:`five_bar`,
+:func:`delta` (the platform on a passive translation chain, the parallelograms' effect, and three
+R-U legs) and :func:`stewart_gough` (the platform's six freedoms as passive joints, six U-P legs
+closed by spherical pairs). :func:`prescribed_motion` gives the whole tree's motion for a
+platform trajectory, whose actuator torques :func:`inverse_dynamics` then gives.
+
 >>> import numpy as np, robodyn as rd
 >>> from robodyn.mechanism import FiveBar
 >>> robot, loop = rd.closed_chain.five_bar()
@@ -457,6 +463,13 @@ def _platform_chain(names, mass, inertia):
     return joints
 
 
+def _three_masses(mass):
+    m = np.asarray(mass, dtype=float)
+    if m.shape != (3,) or not np.all(np.isfinite(m) & (m >= 0)):
+        raise RangeError(f"mass: expected three finite masses >= 0 [kg], got {mass!r}")
+    return tuple(float(v) for v in m)
+
+
 def delta(robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0, 0.0, -9.81)):
     """A Delta robot (:class:`robodyn.mechanism.DeltaRobot`, default ``flexpicker_like()``) as a
     tree of three serial legs and a platform, plus three loop closures: ``(robot, loops)``.
@@ -477,9 +490,7 @@ def delta(robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0,
     (12, 3, 'PPP')
     """
     d = DeltaRobot.flexpicker_like() if robot is None else robot
-    m_arm, m_fore, m_plat = (float(v) for v in np.broadcast_to(np.asarray(mass, dtype=float), (3,)))
-    if not min(m_arm, m_fore, m_plat) >= 0:
-        raise RangeError(f"mass: expected three masses >= 0 [kg], got {mass!r}")
+    m_arm, m_fore, m_plat = _three_masses(mass)
     th = d._theta(theta)
     home = d.fk(th)
     joints = _platform_chain(["platform_x", "platform_y", "platform_z"], m_plat,
@@ -523,9 +534,7 @@ def stewart_gough(platform=None, mass=(1.5, 1.0, 10.0), gravity=(0.0, 0.0, -9.81
     (24, 6, 'PPPRRR')
     """
     sp = StewartPlatform.symmetric() if platform is None else platform
-    m_cyl, m_pis, m_plat = (float(v) for v in np.broadcast_to(np.asarray(mass, dtype=float), (3,)))
-    if not min(m_cyl, m_pis, m_plat) >= 0:
-        raise RangeError(f"mass: expected three masses >= 0 [kg], got {mass!r}")
+    m_cyl, m_pis, m_plat = _three_masses(mass)
     legs = sp.legs(sp.home)
     rho = np.linalg.norm(legs, axis=1)
     stroke = float(sp.leg_range[0]) if sp.leg_range else 0.5 * float(rho.min())
