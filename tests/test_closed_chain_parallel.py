@@ -260,3 +260,16 @@ def test_singular_and_bad_input(delta):
         cc.delta(mass=(-1, 0, 0))
     with pytest.raises(rd.RangeError, match="mass"):
         cc.stewart_gough(mass=(1, np.nan, 1))
+
+
+def test_massless_legs_forward_dynamics_inverts_the_inverse(delta):
+    # M is singular (legs without mass) but definite on the loops' motions: the whole KKT system
+    _, _, t, _ = delta
+    robot, loops = cc.delta(DELTA, mass=(0.0, 0.0, 2.5))
+    q, qd, qdd = _delta_motion(robot, loops, t[:3])
+    tau, lam = cc.inverse_dynamics(robot, q, qd, qdd, loops)
+    qdd_back, lam_back = cc.forward_dynamics(robot, q, qd, tau, loops)
+    np.testing.assert_allclose(qdd_back, qdd, atol=1e-9 * np.abs(qdd).max())
+    np.testing.assert_allclose(lam_back, lam, atol=1e-9 * np.abs(lam).max())
+    with pytest.raises(rd.SingularError, match="massless body"):     # nothing has mass: no motion is defined
+        cc.forward_dynamics(cc.delta(DELTA, mass=(0.0, 0.0, 0.0))[0], q[0], qd[0], tau[0], loops)

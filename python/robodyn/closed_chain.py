@@ -167,14 +167,24 @@ def _stack(robot, q, qd, constraints):
 
 
 def _kkt_solve(M, Jc, top, bottom, what):
-    """Solve [M Jc^T; Jc 0] [x; -lam] = [top; bottom] by the Schur complement (M > 0)."""
-    Minv_Jt = np.linalg.solve(M, Jc.T)
-    x_free = np.linalg.solve(M, top)
-    schur = Jc @ Minv_Jt
-    if np.linalg.matrix_rank(schur, tol=1e-10 * max(1.0, np.abs(schur).max())) < schur.shape[0]:
-        raise SingularError(f"{what}: the constraint Jacobian J_c ({Jc.shape[0]} rows) is rank-deficient here "
+    """Solve [M Jc^T; Jc 0] [x; -lam] = [top; bottom]: by the Schur complement when M > 0, else
+    (massless bodies) the whole KKT matrix, regular when M is definite on the loops' motions."""
+    m = Jc.shape[0]
+    if np.linalg.matrix_rank(Jc, tol=1e-10 * max(1.0, np.abs(Jc).max())) < m:
+        raise SingularError(f"{what}: the constraint Jacobian J_c ({m} rows) is rank-deficient here "
                             "(a singular configuration of the mechanism, or redundant constraint rows)")
-    lam = np.linalg.solve(schur, bottom - Jc @ x_free)
+    try:
+        L = np.linalg.cholesky(M)
+    except np.linalg.LinAlgError:
+        K = np.block([[M, Jc.T], [Jc, np.zeros((m, m))]])
+        if np.linalg.matrix_rank(K, tol=1e-12 * np.abs(K).max()) < K.shape[0]:
+            raise SingularError(f"{what}: the mass matrix is singular on the motions the loops allow "
+                                "(a massless body that can move freely)") from None
+        sol = np.linalg.solve(K, np.concatenate([top, bottom]))
+        return sol[:M.shape[0]], -sol[M.shape[0]:]
+    Minv_Jt = np.linalg.solve(L.T, np.linalg.solve(L, Jc.T))
+    x_free = np.linalg.solve(L.T, np.linalg.solve(L, top))
+    lam = np.linalg.solve(Jc @ Minv_Jt, bottom - Jc @ x_free)
     return x_free + Minv_Jt @ lam, lam
 
 
