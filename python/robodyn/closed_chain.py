@@ -383,16 +383,12 @@ def five_bar(fivebar=None, mass=(0.3, 0.4), gravity=(0.0, 0.0, -9.81)):
     if not (m1 > 0 and m2 > 0):
         raise RangeError(f"mass: expected two masses > 0 [kg], got {mass!r}")
 
-    def rod(name, origin, length, m, parent, active):
-        inertia = np.diag([1e-6 * m, m * length**2 / 12, m * length**2 / 12])
-        return JointSpec(name, "R", origin=origin, axis=(0, 0, 1), parent=parent, mass=m,
-                         com=(length / 2, 0, 0), inertia=inertia, active=active)
-
     joints = []
     for i in (0, 1):
         crank, distal = f"crank{i + 1}", f"distal{i + 1}"
-        joints.append(rod(crank, trans(fb.A[i, 0], fb.A[i, 1], 0.0), fb.l1[i], m1, "base", True))
-        joints.append(rod(distal, trans(fb.l1[i], 0.0, 0.0), fb.l2[i], m2, crank, False))
+        joints.append(_rod(crank, "R", (0, 0, 1), trans(fb.A[i, 0], fb.A[i, 1], 0.0), "base", m1,
+                           (fb.l1[i] / 2, 0, 0), fb.l1[i], active=True))
+        joints.append(_rod(distal, "R", (0, 0, 1), trans(fb.l1[i], 0.0, 0.0), crank, m2, (fb.l2[i] / 2, 0, 0), fb.l2[i]))
     robot = Robot.from_joints(joints, name=fb.name)
     robot.gravity = gravity
     loop = LoopClosure(1, (fb.l2[0], 0.0, 0.0), 3, (fb.l2[1], 0.0, 0.0), axes="xy")
