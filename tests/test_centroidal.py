@@ -119,6 +119,20 @@ def test_mobile_base_identities():
     np.testing.assert_allclose(robot.kinetic_energy(q, qd_t), mass * 0.13 / 2, rtol=1e-12)
 
 
+def test_mobile_base_forces_are_the_momentum_rate():
+    # Newton-Euler of the whole robot: the base's x and y joints carry the horizontal force
+    # l_dot, its yaw joint the vertical moment about its axis through o = (x, y, 0):
+    # tau_yaw = (k_G_dot + (G - o) x l_dot)_z (gravity, vertical, has no moment about z)
+    robot = _mobile_base(rd.models.ur5())
+    for _ in range(3):
+        q, qd, qdd = _state(robot)
+        tau = robot.inverse_dynamics(q, qd, qdd)
+        _, h_dot = cg.centroidal_momentum_rate(robot, q, qd, qdd)
+        np.testing.assert_allclose(tau[:2], h_dot[:2], atol=1e-10 * np.abs(tau).max())
+        r = robot.com(q) - np.array([q[0], q[1], 0.0])
+        np.testing.assert_allclose(tau[2], h_dot[5] + np.cross(r, h_dot[:3])[2], atol=1e-10 * np.abs(tau).max())
+
+
 def test_batches_answer_in_kind():
     robot = rd.models.ur5()
     Q, QD, QDD = (RNG.normal(size=(3, 6)) for _ in range(3))
