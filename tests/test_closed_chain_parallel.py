@@ -273,3 +273,16 @@ def test_massless_legs_forward_dynamics_inverts_the_inverse(delta):
     np.testing.assert_allclose(lam_back, lam, atol=1e-9 * np.abs(lam).max())
     with pytest.raises(rd.SingularError, match="massless body"):     # nothing has mass: no motion is defined
         cc.forward_dynamics(cc.delta(DELTA, mass=(0.0, 0.0, 0.0))[0], q[0], qd[0], tau[0], loops)
+
+
+def test_the_example_draws_the_efforts(tmp_path, monkeypatch, capsys):
+    import runpy
+    import sys
+    from pathlib import Path
+
+    out = tmp_path / "efforts.png"
+    monkeypatch.setattr(sys, "argv", ["parallel_robot_dynamics.py", str(out)])
+    runpy.run_path(str(Path(__file__).resolve().parents[1] / "examples" / "parallel_robot_dynamics.py"),
+                   run_name="__main__")
+    assert out.stat().st_size > 20_000
+    assert "Delta torques" in capsys.readouterr().out
