@@ -127,6 +127,10 @@ def test_delta_tree_kinematics_are_the_mechanisms(delta):
         theta = q[k, 3::3]
         np.testing.assert_allclose(theta, DELTA.ik(q[k, :3]), atol=1e-10)
         np.testing.assert_allclose(DELTA.jacobian(theta) @ qd[k, 3::3], qd[k, :3], atol=1e-10)
+    # home at uneven actuated angles (the platform off the axis) is assembled too
+    off, off_loops = cc.delta(DELTA, theta=(0.1, 0.5, 0.2))
+    assert max(np.abs(c.residual(off, off.home)).max() for c in off_loops) < 1e-14
+    np.testing.assert_allclose(off.home[:3], DELTA.fk([0.1, 0.5, 0.2]), atol=1e-15)
     # the accelerations are the velocities' rate (central differences along the trajectory)
     h = 1e-5
     qd_p, qd_m = (_delta_motion(robot, loops, t + s)[1] for s in (h, -h))

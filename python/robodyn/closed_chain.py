@@ -476,7 +476,7 @@ def _three_masses(mass):
     return tuple(float(v) for v in m)
 
 
-def delta(robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0, 0.0, -9.81)):
+def delta(delta_robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0, 0.0, -9.81)):
     """A Delta robot (:class:`robodyn.mechanism.DeltaRobot`, default ``flexpicker_like()``) as a
     tree of three serial legs and a platform, plus three loop closures: ``(robot, loops)``.
 
@@ -495,24 +495,25 @@ def delta(robot=None, mass=(1.0, 0.3, 1.0), theta=(0.3, 0.3, 0.3), gravity=(0.0,
     >>> robot.n, len(loops), robot.structure[:3]
     (12, 3, 'PPP')
     """
-    d = DeltaRobot.flexpicker_like() if robot is None else robot
+    d = DeltaRobot.flexpicker_like() if delta_robot is None else delta_robot
     m_arm, m_fore, m_plat = _three_masses(mass)
     th = d._theta(theta)
     home = d.fk(th)
     joints = _platform_chain(["platform_x", "platform_y", "platform_z"], m_plat,
                              m_plat * d.r**2 * np.array([0.25, 0.25, 0.5]))
-    loops = []
+    loops, tilt = [], np.zeros(3)
     for i in range(3):
         frame = transform(rotz(d.phi[i]), d.B[i])
         # the rod at theta seen from the upper arm: the elbow frame's z axis points along it
         rod = (roty(th[i]).T @ rotz(d.phi[i]).T) @ (home + d.r * d.u[i] - d.elbows(th)[i])
         swing = transform(roty(np.arctan2(rod[0], rod[2])), [d.L, 0.0, 0.0])
+        tilt[i] = -np.arcsin(rod[1] / np.linalg.norm(rod))      # 0 unless the platform is off the axis
         joints += [_rod(f"theta{i + 1}", "R", (0, 1, 0), frame, "base", m_arm, (d.L / 2, 0, 0), d.L, active=True),
                    JointSpec(f"elbow{i + 1}_swing", "R", origin=swing, axis=(0, 1, 0), active=False),
                    _rod(f"elbow{i + 1}_tilt", "R", (1, 0, 0), None, None, m_fore, (0, 0, d.l / 2), d.l)]
         loops.append(LoopClosure(f"elbow{i + 1}_tilt", (0.0, 0.0, d.l), "platform_z", d.r * d.u[i]))
     q_home = np.zeros(12)
-    q_home[:3], q_home[3::3] = home, th
+    q_home[:3], q_home[3::3], q_home[5::3] = home, th, tilt
     out = Robot.from_joints(joints, name=d.name, configs={"home": q_home})
     out.gravity = gravity
     return out, loops
