@@ -200,3 +200,75 @@ def test_unexcited_friction_is_named():
     tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False)
     with pytest.raises(IdentificationError, match="not"):
         ident.least_squares(r, q, qd, qdd, tau, friction_model="sigmoid")
+
+
+def test_sigmoid_lag_and_position_columns_derivatives():
+    # the lagged sigmoid at qd - tl qdd, its derivatives against central differences; position terms cos q, sin q
+    law = friction_law("sigmoid_lag", position=True)
+    g = np.random.default_rng(1)
+    qd, qdd, q = g.uniform(-1, 1, 50), g.uniform(-5, 5, 50), g.uniform(-3, 3, 50)
+    th = np.array([12.0, 0.02, 0.03])
+    G, dG = law.columns(qd, th, q, qdd)
+    p1, p2, p3, tl = 0.7, *th
+    want = p1 / (1 + np.exp(-p2 * (qd - tl * qdd + p3))) - p1 / (1 + np.exp(-p2 * p3))
+    np.testing.assert_allclose(G[:, 2] * p1, want, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(G[:, 3:], np.c_[np.cos(q), np.sin(q)])
+    assert G.shape == (50, 5) and dG.shape == (50, 5, 3) and law.names(1)[3:5] == ["Pc1", "Ps1"]
+    for k, h in ((0, 1e-5), (1, 1e-7), (2, 1e-7)):
+        tp, tm = th.copy(), th.copy()
+        tp[k] += h; tm[k] -= h
+        fd = (law.columns(qd, tp, q, qdd)[0] - law.columns(qd, tm, q, qdd)[0]) / (2 * h)
+        np.testing.assert_allclose(dG[:, :, k], fd, rtol=1e-6, atol=1e-8)
+    with pytest.raises(IdentificationError, match="qdd"):
+        friction_law("sigmoid_lag").columns(qd, th)
+    with pytest.raises(IdentificationError, match="positions"):
+        law.columns(qd, th, None, qdd)
+
+
+def _planar_run():
+    r = rd.models.planar2r()
+    t = np.linspace(0, 10, 3000)
+    q = np.c_[np.sin(0.9 * t), 0.8 * np.cos(1.4 * t)]
+    qd = np.c_[0.9 * np.cos(0.9 * t), -1.12 * np.sin(1.4 * t)]
+    qdd = np.c_[-0.81 * np.sin(0.9 * t), -1.568 * np.cos(1.4 * t)]
+    return r, q, qd, qdd
+
+
+def test_sigmoid_lag_with_position_terms_noiseless():
+    # the simulated Panda with lagged sigmoid friction and position terms: cos(q2), sin(q2) lie in the span of
+    # link 2's gravity columns, so they are left out (c = 0, sigma NaN); everything else, the lags too, is
+    # recovered exactly
+    r = rd.models.panda()
+    _, t, q, qd, qdd = _panda_run(rate=100.0)
+    law = friction_law("sigmoid_lag", position=True)
+    c = np.column_stack([FV, FO, GAZ_PHI[0], 0.05 * np.ones(7), -0.03 * np.ones(7)])
+    c[1, 3:] = 0.0  # cos(q2), sin(q2) are in the span of link 2's gravity columns: not identifiable
+    th = np.column_stack([GAZ_PHI[1], GAZ_PHI[2], np.linspace(0.01, 0.04, 7)])
+    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + law.torque(qd, c, th, q, qdd)
+    res = ident.least_squares(r, q, qd, qdd, tau, friction_model="sigmoid_lag", position_terms=True)
+    f = res.friction_fit
+    assert np.isnan(f.c_std[1, 3:]).all() and np.isfinite(np.delete(f.c_std, 1, axis=0)).all()
+    np.testing.assert_allclose(f.theta, th, rtol=1e-6, atol=1e-8)
+    np.testing.assert_allclose(f.c, c, rtol=1e-6, atol=1e-8)
+    assert res.rel_error < 1e-9
+    np.testing.assert_allclose(res.predict(q[:3], qd[:3], qdd[:3]), tau[:3], rtol=1e-8, atol=1e-9)
+    with pytest.raises(IdentificationError, match="position_terms=True needs a nonlinear"):
+        ident.least_squares(r, q, qd, qdd, tau, position_terms=True)
+
+
+def test_physically_consistent_with_stribeck():
+    # the Stribeck path of physically_consistent: feasible links, Fv, Fc >= 0, vs within its bounds, the
+    # friction curves and the torques of a noiseless planar arm recovered
+    r, q, qd, qdd = _planar_run()
+    law = friction_law("stribeck")
+    c = np.array([[0.1, 0.05, 0.3, 0.2], [0.05, -0.02, 0.2, 0.1]])
+    th = np.array([[0.08], [0.15]])
+    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + law.torque(qd, c, th)
+    pc = ident.physically_consistent(r, q, qd, qdd, tau, friction_model="stribeck", iterations=2)
+    f = pc.friction_fit
+    assert pc.is_feasible() and pc.friction_model == "stribeck" and pc.parameters.shape == (20,)
+    assert np.all(f.c[:, 0] >= 0) and np.all(f.c[:, 2] >= 0)
+    assert np.all((f.theta >= 1e-3) & (f.theta <= 2.0))
+    v = np.linspace(-1.2, 1.2, 241)[:, None] * np.ones(2)
+    np.testing.assert_allclose(f.torque(v), law.torque(v, c, th), atol=2e-3)
+    assert pc.rel_error < 1e-3 and np.linalg.norm(tau - pc.predict(q, qd, qdd)) / np.linalg.norm(tau) < 1e-3

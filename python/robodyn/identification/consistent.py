@@ -113,7 +113,7 @@ class ConsistentResult:
         Y = self.robot.regressor(q, qd, qdd, friction=self.friction, armature=self.armature, coulomb=self.coulomb)
         if self.friction_fit is None:
             return Y @ self.parameters
-        return Y @ self.parameters + self.friction_fit.torque(qd)
+        return Y @ self.parameters + self.friction_fit.torque(qd, q, qdd)
 
     def errors(self, data, reference_hz: float | None = REFERENCE_HZ):
         """Validation figures on prepared data against the fixed reference, the fit's filter and
@@ -149,7 +149,7 @@ def _robot_with(robot, pi, n, friction, armature, coulomb_law):
 
 def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: float = 1e-6, friction: bool = True,
                           armature: bool = False, coulomb=None, epsilon: float = 0.0, solver: str | None = None,
-                          friction_model: str = "linear", iterations: int = 4) -> ConsistentResult:
+                          friction_model: str = "linear", iterations: int = 4, position_terms: bool = False) -> ConsistentResult:
     """Standard parameters of every link (mass > 0, a realisable inertia) that fit the data.
 
     ``prior``: a standard vector (default ``robot.dynamic_parameters(friction, armature)``, the
@@ -179,8 +179,11 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
     q, qd, qdd, tau = check_samples(robot, q, qd, qdd, tau)
     if friction_model not in FRICTION_MODELS:
         raise IdentificationError(f"physically_consistent: friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {friction_model!r}")
+    if position_terms and friction_model == "linear":
+        raise IdentificationError("physically_consistent: position_terms=True needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
     if friction_model != "linear":
-        return _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, friction_model, iterations)
+        return _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, friction_model, iterations,
+                                     position_terms)
     n = robot.dof
     law = coulomb if coulomb is not None else ("asymmetric" if "Fc+1" in robot.regressor_names() else "sign")
     W = robot.regressor(q, qd, qdd, friction=friction, armature=armature, coulomb=law)
@@ -247,37 +250,39 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     return x.value / scale, prob.status
 
 
-def _fit_joint_friction(law, qd, e, c0, theta0):
+def _fit_joint_friction(law, qd, e, c0, theta0, q=None, qdd=None, keep=None):
     # one joint's friction (c, theta) to the torque e (N,) left by the rigid body, within the law's
     # bounds (theta) and c[nonnegative] >= 0: scipy.optimize.least_squares, analytic Jacobian
     m, k = c0.size, theta0.size
+    keep = np.ones(m) if keep is None else keep  # 0: a column not identified (c stays as given)
     lo = np.r_[np.full(m, -np.inf), law.lower]
     hi = np.r_[np.full(m, np.inf), law.upper]
     lo[list(law.nonnegative)] = 0.0
     x0 = np.clip(np.r_[c0, theta0], lo, hi)
 
     def fun(x):
-        return law.columns(qd, x[m:])[0] @ x[:m] - e
+        return (law.columns(qd, x[m:], q, qdd)[0] * keep) @ x[:m] - e
 
     def jac(x):
-        G, dG = law.columns(qd, x[m:])
-        return np.hstack([G, np.einsum("spk,p->sk", dG, x[:m])])
+        G, dG = law.columns(qd, x[m:], q, qdd)
+        return np.hstack([G * keep, np.einsum("spk,p->sk", dG, x[:m] * keep)])
 
     sol = scipy.optimize.least_squares(fun, x0, jac=jac, bounds=(lo, hi), x_scale="jac", method="trf", max_nfev=200)
     return sol.x[:m], sol.x[m:]
 
 
-def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, model, iterations):
+def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, model, iterations, position=False):
     # alternate: the nonlinear friction parameters fixed (from varpro, then from the last friction step),
     # the LMI problem on the rigid body with the friction columns evaluated; then the rigid body fixed,
     # each joint's friction by bounded least squares
     from .friction import FrictionFit, _blocks, _spread, friction_law
     from .ls import least_squares
 
-    law = friction_law(model)
+    law = friction_law(model, position)
     N, n = q.shape
-    start = least_squares(robot, q, qd, qdd, tau, armature=armature, friction_model=model)
+    start = least_squares(robot, q, qd, qdd, tau, armature=armature, friction_model=model, position_terms=position)
     c, theta = start.friction_fit.c.copy(), start.friction_fit.theta.copy()
+    keep = (~np.isnan(start.friction_fit.c_std)).astype(float)  # (n, m): 0 for position terms in the rigid body's span
     for kk in law.nonnegative:
         c[:, kk] = np.maximum(c[:, kk], 0.0)
     Yr = robot.regressor(q, qd, qdd, friction=False, armature=armature)
@@ -291,15 +296,15 @@ def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularizat
     y = tau.reshape(-1)
     history, status = [], ""
     for _ in range(max(1, iterations)):
-        G, _ = _blocks(law, qd, theta, np.ones(n))
+        G = _blocks(law, qd, theta, np.ones(n), q, qdd)[0] * keep[None]
         A = np.hstack([Yr.reshape(N * n, pr), _spread(G)])
         sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)]), n, nonneg, [], regularization, epsilon)
-        pi_r, c = sol[:pr], sol[pr:].reshape(m, n).T.copy()
+        pi_r, c = sol[:pr], sol[pr:].reshape(m, n).T * keep
         e = tau - Yr @ pi_r
         for j in range(n):
-            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j])
+            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j], q[:, j], qdd[:, j], keep[j])
         fit = FrictionFit(law, c.copy(), theta.copy(), np.full_like(c, np.nan), np.full_like(theta, np.nan))
-        history.append(float(np.linalg.norm(e - fit.torque(qd)) / np.linalg.norm(tau)))
+        history.append(float(np.linalg.norm(e - fit.torque(qd, q, qdd)) / np.linalg.norm(tau)))
         if len(history) > 1 and history[-2] - history[-1] < 1e-4 * history[-2]:
             break
     new = robot.with_dynamic_parameters(pi_r[: 10 * n])

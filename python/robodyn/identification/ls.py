@@ -102,7 +102,7 @@ class LSResult:
         """Predicted torques Y_base(q, qd, qdd) beta (+ the nonlinear friction): (n,) or (N, n)."""
         if self.friction_fit is None:
             return self.base.regressor(q, qd, qdd) @ self.beta
-        return self.base.regressor(q, qd, qdd) @ self.beta[: self.base.count] + self.friction_fit.torque(qd)
+        return self.base.regressor(q, qd, qdd) @ self.beta[: self.base.count] + self.friction_fit.torque(qd, q, qdd)
 
     def errors(self, q, qd=None, qdd=None, tau=None, reference_hz: float | None = REFERENCE_HZ):
         """Validation figures on other data.
@@ -248,7 +248,8 @@ def _solve_r(R: np.ndarray, rows: int, names: list):
 
 
 def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool = True, armature: bool = False,
-                  coulomb=None, base: BaseParameters | None = None, gravity=None, friction_model: str = "linear") -> LSResult:
+                  coulomb=None, base: BaseParameters | None = None, gravity=None, friction_model: str = "linear",
+                  position_terms: bool = False) -> LSResult:
     """Identify the base parameters from samples (N, n) of q, qd, qdd, tau.
 
     Stacks A = [Y_base(k)] (N n, b) and y = [tau(k)] and solves min ||A beta - y|| through a QR
@@ -262,6 +263,9 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool
     separable nonlinear least squares (variable projection: the rigid-body and linear friction
     parameters solved inside, the nonlinear friction ones by scipy.optimize.least_squares);
     their sigma from the Gauss–Newton covariance s^2 (J^T J)^-1 of the whole model.
+    ``"sigmoid_lag"``: the sigmoid with frictional memory (a time lag tl per joint, evaluated at
+    qd - tl qdd). ``position_terms=True`` (nonlinear models only): a position-dependent torque
+    ``Pc cos(q) + Ps sin(q)`` per joint, linear, identified with the friction.
 
     >>> import numpy as np, robodyn as rd
     >>> from robodyn.identification import least_squares
@@ -274,8 +278,10 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool
     q, qd, qdd, tau = check_samples(robot, q, qd, qdd, tau)
     if friction_model not in FRICTION_MODELS:
         raise IdentificationError(f"least_squares: friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {friction_model!r}")
+    if position_terms and friction_model == "linear":
+        raise IdentificationError("least_squares: position_terms=True needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
     if friction_model != "linear":
-        return _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, gravity, friction_model)
+        return _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, gravity, friction_model, position_terms)
     bp = base or base_parameters(robot, friction=friction, armature=armature, coulomb=coulomb, gravity=gravity)
     N, n = q.shape
     b = bp.count
@@ -307,9 +313,9 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool
                     samples=N, _data=(q, qd, qdd, tau))
 
 
-def _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, gravity, model) -> LSResult:
+def _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, gravity, model, position=False) -> LSResult:
     # rigid-body base parameters (and armature) linear, friction by a nonlinear law: variable projection
-    law = friction_law(model)
+    law = friction_law(model, position)
     bp = base or base_parameters(robot, friction=False, armature=armature, gravity=gravity)
     if bp.friction:
         raise IdentificationError(f"least_squares: with friction_model={model!r} the base parameters must be those without friction (base_parameters(robot, friction=False))")
@@ -318,26 +324,28 @@ def _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, g
     if N * n < 2 * p or N < 2:
         raise IdentificationError(f"least_squares: {N} samples x {n} joints = {N * n} equations are too few for {p} parameters (need at least {2 * p})")
     Y = bp.regressor(q, qd, qdd)
-    beta, c, theta, J, sol = varpro(Y, tau, qd, law)
+    beta, c, theta, J, sol, keep = varpro(Y, tau, qd, law, q=q, qdd=qdd)
     w = np.ones(n)
     fit = FrictionFit(law, c, theta, np.zeros_like(c), np.zeros_like(theta))
-    res = tau - (Y @ beta + fit.torque(qd))
+    res = tau - (Y @ beta + fit.torque(qd, q, qdd))
     dof = max(N - p / n, 1.0)
     sigma_j = np.sqrt(np.sum(res ** 2, axis=0) / dof)
     if weighted:
         w = 1.0 / np.maximum(sigma_j, 1e-12 * max(1.0, sigma_j.max()))
-        beta, c, theta, J, sol = varpro(Y, tau, qd, law, weights=w, theta0=theta)
+        beta, c, theta, J, sol, keep = varpro(Y, tau, qd, law, weights=w, theta0=theta, q=q, qdd=qdd)
         fit = FrictionFit(law, c, theta, np.zeros_like(c), np.zeros_like(theta))
-        res = tau - (Y @ beta + fit.torque(qd))
-    names = bp.names + law.names(n)
-    std, _ = covariance_diag(J, (res * w).reshape(-1), names)
+        res = tau - (Y @ beta + fit.torque(qd, q, qdd))
     m, k, b = len(law.linear), len(law.nonlinear), bp.count
-    fit.c_std = std[b:b + m * n].reshape(m, n).T
-    fit.theta_std = std[b + m * n:].reshape(n, k)
+    names = bp.names + list(np.array(law.names(n)[: m * n])[keep]) + law.names(n)[m * n:]
+    std, _ = covariance_diag(J, (res * w).reshape(-1), names)
+    c_std = np.full(m * n, np.nan)  # NaN: a position term in the rigid body's span, not identified (c = 0)
+    c_std[keep] = std[b:b + keep.sum()]
+    fit.c_std = c_std.reshape(m, n).T
+    fit.theta_std = std[b + keep.sum():].reshape(n, k)
     lin = np.concatenate([beta, c.T.reshape(-1)])
-    lin_std = std[: b + m * n]
+    lin_std = np.concatenate([std[:b], c_std])
     # of the part linear in the torque (rigid body and linear friction), as the linear model's cond
-    cond = float(np.linalg.cond(J[:, : b + m * n]))
+    cond = float(np.linalg.cond(J[:, : b + keep.sum()]))
     rms = np.sqrt(np.mean(res ** 2, axis=0))
     return LSResult(base=bp, beta=lin, std=lin_std, rel_std=100 * lin_std / np.maximum(np.abs(lin), 1e-300), cond=cond, rms=rms,
                     rel_rms=rms / np.maximum(np.sqrt(np.mean(tau ** 2, axis=0)), 1e-300),
