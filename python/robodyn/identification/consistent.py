@@ -228,7 +228,9 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     x = cp.Variable(p)
     pi = cp.multiply(x, 1.0 / scale)
     w = 1.0 / np.maximum(np.abs(prior), 1e-2)
-    cost = cp.norm(Rn @ pi - zs) + np.sqrt(regularization) * cp.norm(cp.multiply(pi - prior, w)) / np.sqrt(p)
+    # the data term sqrt(||R pi - z||^2 + 1e-7^2): an exact fit (noiseless data) leaves the second-order
+    # cone's apex, where Clarabel fails, and 1e-7 of ||z|| changes no realistic fit
+    cost = cp.norm(cp.hstack([Rn @ pi - zs, np.array([1e-7])])) + np.sqrt(regularization) * cp.norm(cp.multiply(pi - prior, w)) / np.sqrt(p)
     cons = []
     for i in range(n):
         XX, XY, XZ, YY, YZ, ZZ, mx, my, mz, m = [pi[10 * i + k] for k in range(10)]
@@ -244,7 +246,14 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     try:
         prob.solve(solver=solver)
     except cp.error.SolverError as e:
-        raise IdentificationError(f"physically_consistent: the solver {solver} failed: {e}") from None
+        # Clarabel can stop short ("insufficient progress") at a near-exact fit of noiseless data: SCS then
+        other = [o for o in ("SCS",) if o != solver and o in cp.installed_solvers()]
+        if not other:
+            raise IdentificationError(f"physically_consistent: the solver {solver} failed: {e}") from None
+        try:
+            prob.solve(solver=other[0], eps_abs=1e-9, eps_rel=1e-9, max_iters=20000)
+        except cp.error.SolverError as e2:
+            raise IdentificationError(f"physically_consistent: the solvers {solver} and {other[0]} failed: {e}; {e2}") from None
     if prob.status not in ("optimal", "optimal_inaccurate") or x.value is None:
         raise IdentificationError(f"physically_consistent: the solver {solver} ended with status {prob.status!r}")
     return x.value / scale, prob.status
@@ -292,14 +301,19 @@ def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularizat
         raise IdentificationError(f"physically_consistent: with friction_model={model!r} the prior holds the {pr} rigid-body"
                                   f"{' and armature' if armature else ''} parameters (dynamic_parameters(friction=False) layout), got {prior.shape}")
     m = len(law.linear)
-    nonneg = [pr + kk * n + j for kk in law.nonnegative for j in range(n)] + (list(range(10 * n, 11 * n)) if armature else [])
+    kf = keep.T.reshape(-1) > 0  # the friction columns identified (kind-major, as _spread)
+    at = np.cumsum(kf) - 1  # their places among the kept columns
+    nonneg = [pr + int(at[kk * n + j]) for kk in law.nonnegative for j in range(n) if kf[kk * n + j]]
+    nonneg += list(range(10 * n, 11 * n)) if armature else []
     y = tau.reshape(-1)
     history, status = [], ""
     for _ in range(max(1, iterations)):
-        G = _blocks(law, qd, theta, np.ones(n), q, qdd)[0] * keep[None]
-        A = np.hstack([Yr.reshape(N * n, pr), _spread(G)])
-        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)]), n, nonneg, [], regularization, epsilon)
-        pi_r, c = sol[:pr], sol[pr:].reshape(m, n).T * keep
+        G = _blocks(law, qd, theta, np.ones(n), q, qdd)[0]
+        A = np.hstack([Yr.reshape(N * n, pr), _spread(G)[:, kf]])
+        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)[kf]]), n, nonneg, [], regularization, epsilon)
+        cf = np.zeros(m * n)
+        cf[kf] = sol[pr:]
+        pi_r, c = sol[:pr], cf.reshape(m, n).T
         e = tau - Yr @ pi_r
         for j in range(n):
             c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j], q[:, j], qdd[:, j], keep[j])
