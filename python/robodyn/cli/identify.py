@@ -27,7 +27,8 @@ examples:
 
 The log is low-pass filtered (zero-phase Butterworth, --cutoff Hz), qd and qdd are differentiated where
 they are missing, the filter edges trimmed. Friction per joint: viscous Fv, Coulomb Fc, offset Fo
-(--no-friction to leave them out); --armature adds the motor inertia. Units: SI, radians.
+(--no-friction to leave them out); --armature adds the motor inertia; --friction-model sigmoid_lag
+--position-terms is the model closest to the real Panda (docs/identification.md). Units: SI, radians.
 """
 
 
@@ -50,9 +51,12 @@ def register(subparsers) -> None:
     p.add_argument("--weighted", action="store_true", help="Gautier's weighted least squares (per-joint noise)")
     p.add_argument("--no-friction", action="store_true", help="no friction columns")
     p.add_argument("--armature", action="store_true", help="identify the armature (motor inertia) too")
-    p.add_argument("--friction-model", choices=["linear", "sigmoid", "stribeck"], default="linear",
+    p.add_argument("--friction-model", choices=["linear", "sigmoid", "stribeck", "sigmoid_lag"], default="linear",
                    help="friction law per joint: linear (viscous + Coulomb + offset, default), sigmoid (Gaz et al. 2019, + viscous "
-                        "and offset) or stribeck, the nonlinear ones by separable least squares")
+                        "and offset), stribeck, or sigmoid_lag (the sigmoid with a friction time lag tl, at qd - tl qdd), the "
+                        "nonlinear ones by separable least squares")
+    p.add_argument("--position-terms", action="store_true",
+                   help="with a nonlinear --friction-model: a position-dependent torque Pc cos(q) + Ps sin(q) per joint too")
     p.add_argument("--out", default="identify_out", metavar="DIR", help="directory for the plots (default identify_out)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     p.add_argument("--harmonics", type=int, default=5, help="--plan excitation: harmonics per joint (default 5)")
@@ -127,7 +131,7 @@ def run(args) -> int:
     a, b = d.split(args.fraction) if args.fraction < 1 else (d, None)
     model = args.friction_model if friction else "linear"
     res = ident.least_squares(robot, a.q, a.qd, a.qdd, a.tau, weighted=args.weighted, friction=friction, armature=args.armature,
-                              friction_model=model)
+                              friction_model=model, position_terms=args.position_terms)
     print(f"\n{robot.name}: {res.base.count} base parameters ({'WLS' if args.weighted else 'OLS'}, {len(a)} samples)")
     print(res.table())
     print(f"\ncondition number of the base regressor: {res.cond:.2f}")
