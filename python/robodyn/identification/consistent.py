@@ -261,23 +261,30 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
 
 def _fit_joint_friction(law, qd, e, c0, theta0, q=None, qdd=None, keep=None):
     # one joint's friction (c, theta) to the torque e (N,) left by the rigid body, within the law's
-    # bounds (theta) and c[nonnegative] >= 0: scipy.optimize.least_squares, analytic Jacobian
-    m, k = c0.size, theta0.size
-    keep = np.ones(m) if keep is None else keep  # 0: a column not identified (c stays as given)
+    # bounds (theta) and c[nonnegative] >= 0: scipy.optimize.least_squares, analytic Jacobian; only the
+    # c with keep (m,) true are fitted, the others stay as given (c0)
+    m = c0.size
+    kc = np.ones(m, bool) if keep is None else np.asarray(keep, bool)
+    mk = int(kc.sum())
     lo = np.r_[np.full(m, -np.inf), law.lower]
     hi = np.r_[np.full(m, np.inf), law.upper]
     lo[list(law.nonnegative)] = 0.0
-    x0 = np.clip(np.r_[c0, theta0], lo, hi)
+    sel = np.r_[kc, np.ones(theta0.size, bool)]
+    lo, hi = lo[sel], hi[sel]
+    x0 = np.clip(np.r_[c0[kc], theta0], lo, hi)
+    cols = lambda x: law.columns(qd, x[mk:], q, qdd)
 
     def fun(x):
-        return (law.columns(qd, x[m:], q, qdd)[0] * keep) @ x[:m] - e
+        return cols(x)[0][:, kc] @ x[:mk] - e
 
     def jac(x):
-        G, dG = law.columns(qd, x[m:], q, qdd)
-        return np.hstack([G * keep, np.einsum("spk,p->sk", dG, x[:m] * keep)])
+        G, dG = cols(x)
+        return np.hstack([G[:, kc], np.einsum("spk,p->sk", dG[:, kc], x[:mk])])
 
     sol = scipy.optimize.least_squares(fun, x0, jac=jac, bounds=(lo, hi), x_scale="jac", method="trf", max_nfev=200)
-    return sol.x[:m], sol.x[m:]
+    c = c0.copy()
+    c[kc] = sol.x[:mk]
+    return c, sol.x[mk:]
 
 
 def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, model, iterations, position=False):
@@ -316,7 +323,7 @@ def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularizat
         pi_r, c = sol[:pr], cf.reshape(m, n).T
         e = tau - Yr @ pi_r
         for j in range(n):
-            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j], q[:, j], qdd[:, j], keep[j])
+            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j], q[:, j], qdd[:, j], keep[j] > 0)
         fit = FrictionFit(law, c.copy(), theta.copy(), np.full_like(c, np.nan), np.full_like(theta, np.nan))
         history.append(float(np.linalg.norm(e - fit.torque(qd, q, qdd)) / np.linalg.norm(tau)))
         if len(history) > 1 and history[-2] - history[-1] < 1e-4 * history[-2]:
