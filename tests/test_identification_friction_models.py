@@ -252,7 +252,7 @@ def test_sigmoid_lag_with_position_terms_noiseless():
     np.testing.assert_allclose(f.c, c, rtol=1e-6, atol=1e-8)
     assert res.rel_error < 1e-9
     np.testing.assert_allclose(res.predict(q[:3], qd[:3], qdd[:3]), tau[:3], rtol=1e-8, atol=1e-9)
-    with pytest.raises(IdentificationError, match="position_terms=True needs a nonlinear"):
+    with pytest.raises(IdentificationError, match="position_terms needs a nonlinear"):
         ident.least_squares(r, q, qd, qdd, tau, position_terms=True)
 
 

@@ -55,8 +55,9 @@ def register(subparsers) -> None:
                    help="friction law per joint: linear (viscous + Coulomb + offset, default), sigmoid (Gaz et al. 2019, + viscous "
                         "and offset), stribeck, or sigmoid_lag (the sigmoid with a friction time lag tl, at qd - tl qdd), the "
                         "nonlinear ones by separable least squares")
-    p.add_argument("--position-terms", action="store_true",
-                   help="with a nonlinear --friction-model: a position-dependent torque Pc cos(q) + Ps sin(q) per joint too")
+    p.add_argument("--position-terms", type=int, nargs="?", const=1, default=0, metavar="H",
+                   help="with a nonlinear --friction-model: a position-dependent torque per joint too, Pc cos(q) + Ps sin(q) "
+                        "(H = 1, the default when given) up to cos(H q), sin(H q)")
     p.add_argument("--out", default="identify_out", metavar="DIR", help="directory for the plots (default identify_out)")
     p.add_argument("--no-plots", action="store_true", help="write no plots")
     p.add_argument("--harmonics", type=int, default=5, help="--plan excitation: harmonics per joint (default 5)")

@@ -149,7 +149,7 @@ def _robot_with(robot, pi, n, friction, armature, coulomb_law):
 
 def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: float = 1e-6, friction: bool = True,
                           armature: bool = False, coulomb=None, epsilon: float = 0.0, solver: str | None = None,
-                          friction_model: str = "linear", iterations: int = 4, position_terms: bool = False) -> ConsistentResult:
+                          friction_model: str = "linear", iterations: int = 4, position_terms: int = 0) -> ConsistentResult:
     """Standard parameters of every link (mass > 0, a realisable inertia) that fit the data.
 
     ``prior``: a standard vector (default ``robot.dynamic_parameters(friction, armature)``, the
@@ -163,7 +163,8 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
     0.01 % of itself): with the nonlinear friction parameters fixed, the LMI problem above on
     the rigid body (and armature) with the friction columns evaluated (Fv, phi1 / Fc >= 0);
     then, the rigid body fixed, each joint's friction by bounded least squares (theta within
-    the law's bounds). ``prior`` then holds the rigid-body (and armature) parameters only;
+    the law's bounds); ``position_terms`` as in ``least_squares``. ``prior`` then holds the
+    rigid-body (and armature) parameters only, and only they are pulled towards it;
     ``.friction_fit`` the friction, ``.history`` the relative error of each round.
 
     >>> import numpy as np, robodyn as rd
@@ -179,8 +180,8 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
     q, qd, qdd, tau = check_samples(robot, q, qd, qdd, tau)
     if friction_model not in FRICTION_MODELS:
         raise IdentificationError(f"physically_consistent: friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {friction_model!r}")
-    if position_terms and friction_model == "linear":
-        raise IdentificationError("physically_consistent: position_terms=True needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
+    if int(position_terms) and friction_model == "linear":
+        raise IdentificationError("physically_consistent: position_terms needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
     if friction_model != "linear":
         return _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, friction_model, iterations,
                                      position_terms)
@@ -213,7 +214,7 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
                             status=status, friction=friction, armature=armature, coulomb=law)
 
 
-def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilon):
+def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilon, pulled=None):
     # min ||A pi - y|| / ||y|| + sqrt(reg / p) ||(pi - prior) / max(|prior|, 0.01)|| under J_i >= epsilon 1 for
     # the 10 n rigid-body parameters first in pi, pi[nonneg] >= 0 and pi[a] >= pi[b] for (a, b) in ordered;
     # solved on the R factor of [A | y]; returns (pi, status)
@@ -228,6 +229,8 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     x = cp.Variable(p)
     pi = cp.multiply(x, 1.0 / scale)
     w = 1.0 / np.maximum(np.abs(prior), 1e-2)
+    if pulled is not None:  # only the first `pulled` parameters are pulled towards the prior
+        w[pulled:] = 0.0
     # the data term sqrt(||R pi - z||^2 + 1e-7^2): an exact fit (noiseless data) leaves the second-order
     # cone's apex, where Clarabel fails, and 1e-7 of ||z|| changes no realistic fit
     cost = cp.norm(cp.hstack([Rn @ pi - zs, np.array([1e-7])])) + np.sqrt(regularization) * cp.norm(cp.multiply(pi - prior, w)) / np.sqrt(p)
@@ -317,7 +320,8 @@ def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularizat
     for _ in range(max(1, iterations)):
         G = _blocks(law, qd, theta, np.ones(n), q, qdd)[0]
         A = np.hstack([Yr.reshape(N * n, pr), _spread(G)[:, kf]])
-        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)[kf]]), n, nonneg, [], regularization, epsilon)
+        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)[kf]]), n, nonneg, [], regularization, epsilon,
+                              pulled=pr)
         cf = np.zeros(m * n)
         cf[kf] = sol[pr:]
         pi_r, c = sol[:pr], cf.reshape(m, n).T

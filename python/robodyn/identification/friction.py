@@ -20,7 +20,8 @@ in ``c_j`` and nonlinear in ``theta_j`` (k values):
 
 ``friction_law(name, position=True)`` appends a position-dependent torque per joint,
 ``Pc cos(q) + Ps sin(q)`` [N m] (the first harmonic of the joint angle: position-dependent
-friction, gear or cable torques; linear, two parameters a joint); it needs q.
+friction, gear or cable torques; linear, two parameters a joint; ``position=2`` adds
+``Pc2_ cos(2 q) + Ps2_ sin(2 q)``); it needs q.
 
 The torque model ``tau = Y_base beta + F(qd; theta) c`` is linear in (beta, c): for a given theta
 they are the least-squares solution, so only theta is searched (Golub & Pereyra 1973; Kaufman's
@@ -65,7 +66,7 @@ class FrictionLaw:
     upper: tuple
     start: tuple
     nonnegative: tuple
-    position: bool = False
+    position: int = 0  # harmonics of the joint angle in the position terms (0: none)
 
     def names(self, n: int) -> list:
         """The linear parameter names joint by joint within each kind (Fv1..Fvn, Fo1.., ...),
@@ -79,8 +80,9 @@ class FrictionLaw:
         if self.position:
             if q is None:
                 raise IdentificationError("friction law with position terms: the joint positions q are needed")
-            G = np.column_stack([G, np.cos(q), np.sin(q)])
-            dG = np.concatenate([dG, np.zeros((qd.size, 2, dG.shape[2]))], axis=1)
+            h = int(self.position)
+            G = np.column_stack([G] + [f(k * q) for k in range(1, h + 1) for f in (np.cos, np.sin)])
+            dG = np.concatenate([dG, np.zeros((qd.size, 2 * h, dG.shape[2]))], axis=1)
         return G, dG
 
     def _law_columns(self, qd, theta, qdd):
@@ -128,22 +130,26 @@ _LAWS = {
 }
 
 
-def friction_law(name: str, position: bool = False) -> FrictionLaw:
+def friction_law(name: str, position: int = 0) -> FrictionLaw:
     """The :class:`FrictionLaw` called ``name`` (``"sigmoid"``, ``"stribeck"`` or
     ``"sigmoid_lag"``), with the position terms ``Pc cos(q) + Ps sin(q)`` appended for
-    ``position=True``.
+    ``position=True`` (or 1), and ``Pc2_ cos(2 q) + Ps2_ sin(2 q)`` ... up to ``position=h`` harmonics.
 
     >>> from robodyn.identification import friction_law
     >>> friction_law("stribeck").linear, friction_law("stribeck").nonlinear_units
     (('Fv', 'Fo', 'Fc', 'Fs'), ('rad/s',))
     >>> friction_law("sigmoid_lag", position=True).names(1)
     ['Fv1', 'Fo1', 'phi1_1', 'Pc1', 'Ps1', 'phi2_1', 'phi3_1', 'tl1']
+    >>> friction_law("sigmoid", position=2).linear[3:]
+    ('Pc', 'Ps', 'Pc2_', 'Ps2_')
     """
     if name not in _LAWS:
         raise IdentificationError(f"friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {name!r}")
     law = _LAWS[name]
-    if position:
-        law = dataclasses.replace(law, linear=law.linear + ("Pc", "Ps"), linear_units=law.linear_units + ("N m", "N m"), position=True)
+    h = int(position)
+    if h:
+        kinds = tuple(p for k in range(1, h + 1) for p in ((f"Pc{k}_", f"Ps{k}_") if k > 1 else ("Pc", "Ps")))
+        law = dataclasses.replace(law, linear=law.linear + kinds, linear_units=law.linear_units + ("N m",) * len(kinds), position=h)
     return law
 
 
@@ -266,7 +272,7 @@ def position_kept(law, F, Q) -> np.ndarray:
     keep = np.ones(F.shape[1], bool)
     if law.position:
         m, n = len(law.linear), F.shape[1] // len(law.linear)
-        cols = np.arange((m - 2) * n, m * n)
+        cols = np.arange((m - 2 * int(law.position)) * n, m * n)
         Fp = F[:, cols] - Q @ (Q.T @ F[:, cols])
         keep[cols] = np.linalg.norm(Fp, axis=0) > 1e-8 * np.maximum(np.linalg.norm(F[:, cols], axis=0), 1e-300)
     return keep

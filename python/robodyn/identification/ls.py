@@ -249,7 +249,7 @@ def _solve_r(R: np.ndarray, rows: int, names: list):
 
 def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool = True, armature: bool = False,
                   coulomb=None, base: BaseParameters | None = None, gravity=None, friction_model: str = "linear",
-                  position_terms: bool = False) -> LSResult:
+                  position_terms: int = 0) -> LSResult:
     """Identify the base parameters from samples (N, n) of q, qd, qdd, tau.
 
     Stacks A = [Y_base(k)] (N n, b) and y = [tau(k)] and solves min ||A beta - y|| through a QR
@@ -265,7 +265,9 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool
     their sigma from the Gauss–Newton covariance s^2 (J^T J)^-1 of the whole model.
     ``"sigmoid_lag"``: the sigmoid with frictional memory (a time lag tl per joint, evaluated at
     qd - tl qdd). ``position_terms=True`` (nonlinear models only): a position-dependent torque
-    ``Pc cos(q) + Ps sin(q)`` per joint, linear, identified with the friction.
+    ``Pc cos(q) + Ps sin(q)`` per joint, linear, identified with the friction (``position_terms=h``:
+    up to ``cos(h q), sin(h q)``); terms that lie in the span of the rigid-body columns (cos(q2),
+    sin(q2) on the Panda) are left out: 0, sigma NaN.
 
     >>> import numpy as np, robodyn as rd
     >>> from robodyn.identification import least_squares
@@ -278,8 +280,8 @@ def least_squares(robot, q, qd, qdd, tau, weighted: bool = False, friction: bool
     q, qd, qdd, tau = check_samples(robot, q, qd, qdd, tau)
     if friction_model not in FRICTION_MODELS:
         raise IdentificationError(f"least_squares: friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {friction_model!r}")
-    if position_terms and friction_model == "linear":
-        raise IdentificationError("least_squares: position_terms=True needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
+    if int(position_terms) and friction_model == "linear":
+        raise IdentificationError("least_squares: position_terms needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
     if friction_model != "linear":
         return _least_squares_nonlinear(robot, q, qd, qdd, tau, weighted, armature, base, gravity, friction_model, position_terms)
     bp = base or base_parameters(robot, friction=friction, armature=armature, coulomb=coulomb, gravity=gravity)
