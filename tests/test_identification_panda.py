@@ -43,3 +43,19 @@ def test_panda_physically_consistent_fit(split):
     assert res.is_feasible()
     e = b.tau - res.predict(b.q, b.qd, b.qdd)
     assert np.linalg.norm(e) / np.linalg.norm(b.tau) < 0.03
+
+
+def test_panda_physically_consistent_reaches_the_target():
+    # issue 24: <= 1.2 % on the last 30 % against the fixed 10 Hz reference, physically consistent: the
+    # lagged sigmoid friction and position terms up to cos(3 q), sin(3 q), fitted on the first 70 % (every
+    # 5th prepared sample, to keep the test short: 1.195 % as with every sample)
+    log = ident.load_panda_log(LOG)
+    d = ident.prepare(log["t"], log["q"], log["tau"], qd=log["qd"], cutoff_hz=5.0, decimate=5)
+    a, b = d.split(0.7)
+    r = rd.models.panda()
+    pc = ident.physically_consistent(r, a.q, a.qd, a.qdd, a.tau, friction_model="sigmoid_lag", position_terms=3, iterations=2)
+    assert pc.is_feasible()
+    v = pc.errors(b)
+    assert v["rel_error"] <= 0.012, v
+    assert v.reference["rel_rms"][6] < 0.09, v   # q7: 19.3 % with the linear law
+    assert np.all(pc.friction_fit.theta[:, 2] > 0.005)  # a friction lag of 14-40 ms on every joint
