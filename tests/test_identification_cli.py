@@ -58,3 +58,31 @@ def test_identify_the_real_panda_log(tmp_path, capsys):
     assert "64 base parameters" in out
     val = float(out.split("validation:")[1].split("overall")[1].split("%")[0])
     assert val <= 1.41
+
+
+def test_identify_with_the_lagged_sigmoid_and_position_terms(tmp_path, capsys):
+    from robodyn.identification.friction import friction_law
+
+    r = rd.models.planar2r()
+    g = np.random.default_rng(0)
+    t = np.linspace(0, 8, 800)
+    lo, hi = r.qlim
+    q, qd, qdd = ident.fourier_states(0.3 * g.normal(size=(2, 2, 3)), 0.8, (lo + hi) / 2, t)
+    law = friction_law("sigmoid_lag", position=2)
+    c = np.array([[0.05, 0.1, 0.6, 0.0, 0.0, 0.0, 0.0], [0.02, -0.05, 0.4, 0.03, -0.02, 0.01, 0.02]])
+    th = np.array([[20.0, 0.01, 0.02], [30.0, -0.01, 0.03]])
+    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + law.torque(qd, c, th, q, qdd)
+    path = ident.save_log(tmp_path / "log.csv", t, q, tau, qd=qd, qdd=qdd)
+    assert main(["identify", "planar2r", str(path), "--cutoff", "0", "--no-plots", "--friction-model", "sigmoid_lag",
+                 "--position-terms", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "sigmoid_lag friction:" in out and "tl2" in out and "Ps2_2" in out and "validation:" in out
+    overall = float(out.split("validation:")[1].split("overall")[1].split("%")[0])
+    assert overall < 1e-3  # noiseless, the same law
+
+
+def test_position_terms_with_the_linear_law_is_exit_2(tmp_path, capsys):
+    path = _log(tmp_path, rd.models.planar2r())
+    assert main(["identify", "planar2r", str(path), "--no-plots", "--position-terms"]) == 2
+    err = capsys.readouterr().err
+    assert "position_terms needs a nonlinear friction_model" in err and "Traceback" not in err and err.count("\n") == 1
