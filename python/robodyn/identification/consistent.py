@@ -113,7 +113,7 @@ class ConsistentResult:
         Y = self.robot.regressor(q, qd, qdd, friction=self.friction, armature=self.armature, coulomb=self.coulomb)
         if self.friction_fit is None:
             return Y @ self.parameters
-        return Y @ self.parameters + self.friction_fit.torque(qd)
+        return Y @ self.parameters + self.friction_fit.torque(qd, q, qdd)
 
     def errors(self, data, reference_hz: float | None = REFERENCE_HZ):
         """Validation figures on prepared data against the fixed reference, the fit's filter and
@@ -149,7 +149,7 @@ def _robot_with(robot, pi, n, friction, armature, coulomb_law):
 
 def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: float = 1e-6, friction: bool = True,
                           armature: bool = False, coulomb=None, epsilon: float = 0.0, solver: str | None = None,
-                          friction_model: str = "linear", iterations: int = 4) -> ConsistentResult:
+                          friction_model: str = "linear", iterations: int = 4, position_terms: int = 0) -> ConsistentResult:
     """Standard parameters of every link (mass > 0, a realisable inertia) that fit the data.
 
     ``prior``: a standard vector (default ``robot.dynamic_parameters(friction, armature)``, the
@@ -163,7 +163,8 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
     0.01 % of itself): with the nonlinear friction parameters fixed, the LMI problem above on
     the rigid body (and armature) with the friction columns evaluated (Fv, phi1 / Fc >= 0);
     then, the rigid body fixed, each joint's friction by bounded least squares (theta within
-    the law's bounds). ``prior`` then holds the rigid-body (and armature) parameters only;
+    the law's bounds); ``position_terms`` as in ``least_squares``. ``prior`` then holds the
+    rigid-body (and armature) parameters only, and only they are pulled towards it;
     ``.friction_fit`` the friction, ``.history`` the relative error of each round.
 
     >>> import numpy as np, robodyn as rd
@@ -179,8 +180,11 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
     q, qd, qdd, tau = check_samples(robot, q, qd, qdd, tau)
     if friction_model not in FRICTION_MODELS:
         raise IdentificationError(f"physically_consistent: friction_model must be one of {', '.join(repr(m) for m in FRICTION_MODELS)}, got {friction_model!r}")
+    if int(position_terms) and friction_model == "linear":
+        raise IdentificationError("physically_consistent: position_terms needs a nonlinear friction_model ('sigmoid', 'stribeck' or 'sigmoid_lag')")
     if friction_model != "linear":
-        return _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, friction_model, iterations)
+        return _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, friction_model, iterations,
+                                     position_terms)
     n = robot.dof
     law = coulomb if coulomb is not None else ("asymmetric" if "Fc+1" in robot.regressor_names() else "sign")
     W = robot.regressor(q, qd, qdd, friction=friction, armature=armature, coulomb=law)
@@ -210,7 +214,7 @@ def physically_consistent(robot, q, qd, qdd, tau, prior=None, regularization: fl
                             status=status, friction=friction, armature=armature, coulomb=law)
 
 
-def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilon):
+def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilon, pulled=None):
     # min ||A pi - y|| / ||y|| + sqrt(reg / p) ||(pi - prior) / max(|prior|, 0.01)|| under J_i >= epsilon 1 for
     # the 10 n rigid-body parameters first in pi, pi[nonneg] >= 0 and pi[a] >= pi[b] for (a, b) in ordered;
     # solved on the R factor of [A | y]; returns (pi, status)
@@ -225,7 +229,11 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     x = cp.Variable(p)
     pi = cp.multiply(x, 1.0 / scale)
     w = 1.0 / np.maximum(np.abs(prior), 1e-2)
-    cost = cp.norm(Rn @ pi - zs) + np.sqrt(regularization) * cp.norm(cp.multiply(pi - prior, w)) / np.sqrt(p)
+    if pulled is not None:  # only the first `pulled` parameters are pulled towards the prior
+        w[pulled:] = 0.0
+    # the data term sqrt(||R pi - z||^2 + 1e-7^2): an exact fit (noiseless data) leaves the second-order
+    # cone's apex, where Clarabel fails, and 1e-7 of ||z|| changes no realistic fit
+    cost = cp.norm(cp.hstack([Rn @ pi - zs, np.array([1e-7])])) + np.sqrt(regularization) * cp.norm(cp.multiply(pi - prior, w)) / np.sqrt(p)
     cons = []
     for i in range(n):
         XX, XY, XZ, YY, YZ, ZZ, mx, my, mz, m = [pi[10 * i + k] for k in range(10)]
@@ -241,43 +249,59 @@ def _lmi_fit(cp, solver, A, y, prior, n, nonneg, ordered, regularization, epsilo
     try:
         prob.solve(solver=solver)
     except cp.error.SolverError as e:
-        raise IdentificationError(f"physically_consistent: the solver {solver} failed: {e}") from None
+        # Clarabel can stop short ("insufficient progress") at a near-exact fit of noiseless data: SCS then
+        other = [o for o in ("SCS",) if o != solver and o in cp.installed_solvers()]
+        if not other:
+            raise IdentificationError(f"physically_consistent: the solver {solver} failed: {e}") from None
+        try:
+            prob.solve(solver=other[0], eps_abs=1e-9, eps_rel=1e-9, max_iters=20000)
+        except cp.error.SolverError as e2:
+            raise IdentificationError(f"physically_consistent: the solvers {solver} and {other[0]} failed: {e}; {e2}") from None
     if prob.status not in ("optimal", "optimal_inaccurate") or x.value is None:
         raise IdentificationError(f"physically_consistent: the solver {solver} ended with status {prob.status!r}")
     return x.value / scale, prob.status
 
 
-def _fit_joint_friction(law, qd, e, c0, theta0):
+def _fit_joint_friction(law, qd, e, c0, theta0, q=None, qdd=None, keep=None):
     # one joint's friction (c, theta) to the torque e (N,) left by the rigid body, within the law's
-    # bounds (theta) and c[nonnegative] >= 0: scipy.optimize.least_squares, analytic Jacobian
-    m, k = c0.size, theta0.size
+    # bounds (theta) and c[nonnegative] >= 0: scipy.optimize.least_squares, analytic Jacobian; only the
+    # c with keep (m,) true are fitted, the others stay as given (c0)
+    m = c0.size
+    kc = np.ones(m, bool) if keep is None else np.asarray(keep, bool)
+    mk = int(kc.sum())
     lo = np.r_[np.full(m, -np.inf), law.lower]
     hi = np.r_[np.full(m, np.inf), law.upper]
     lo[list(law.nonnegative)] = 0.0
-    x0 = np.clip(np.r_[c0, theta0], lo, hi)
+    sel = np.r_[kc, np.ones(theta0.size, bool)]
+    lo, hi = lo[sel], hi[sel]
+    x0 = np.clip(np.r_[c0[kc], theta0], lo, hi)
+    cols = lambda x: law.columns(qd, x[mk:], q, qdd)
 
     def fun(x):
-        return law.columns(qd, x[m:])[0] @ x[:m] - e
+        return cols(x)[0][:, kc] @ x[:mk] - e
 
     def jac(x):
-        G, dG = law.columns(qd, x[m:])
-        return np.hstack([G, np.einsum("spk,p->sk", dG, x[:m])])
+        G, dG = cols(x)
+        return np.hstack([G[:, kc], np.einsum("spk,p->sk", dG[:, kc], x[:mk])])
 
     sol = scipy.optimize.least_squares(fun, x0, jac=jac, bounds=(lo, hi), x_scale="jac", method="trf", max_nfev=200)
-    return sol.x[:m], sol.x[m:]
+    c = c0.copy()
+    c[kc] = sol.x[:mk]
+    return c, sol.x[mk:]
 
 
-def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, model, iterations):
+def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularization, armature, epsilon, model, iterations, position=False):
     # alternate: the nonlinear friction parameters fixed (from varpro, then from the last friction step),
     # the LMI problem on the rigid body with the friction columns evaluated; then the rigid body fixed,
     # each joint's friction by bounded least squares
     from .friction import FrictionFit, _blocks, _spread, friction_law
     from .ls import least_squares
 
-    law = friction_law(model)
+    law = friction_law(model, position)
     N, n = q.shape
-    start = least_squares(robot, q, qd, qdd, tau, armature=armature, friction_model=model)
+    start = least_squares(robot, q, qd, qdd, tau, armature=armature, friction_model=model, position_terms=position)
     c, theta = start.friction_fit.c.copy(), start.friction_fit.theta.copy()
+    keep = (~np.isnan(start.friction_fit.c_std)).astype(float)  # (n, m): 0 for position terms in the rigid body's span
     for kk in law.nonnegative:
         c[:, kk] = np.maximum(c[:, kk], 0.0)
     Yr = robot.regressor(q, qd, qdd, friction=False, armature=armature)
@@ -287,19 +311,25 @@ def _consistent_nonlinear(cp, solver, robot, q, qd, qdd, tau, prior, regularizat
         raise IdentificationError(f"physically_consistent: with friction_model={model!r} the prior holds the {pr} rigid-body"
                                   f"{' and armature' if armature else ''} parameters (dynamic_parameters(friction=False) layout), got {prior.shape}")
     m = len(law.linear)
-    nonneg = [pr + kk * n + j for kk in law.nonnegative for j in range(n)] + (list(range(10 * n, 11 * n)) if armature else [])
+    kf = keep.T.reshape(-1) > 0  # the friction columns identified (kind-major, as _spread)
+    at = np.cumsum(kf) - 1  # their places among the kept columns
+    nonneg = [pr + int(at[kk * n + j]) for kk in law.nonnegative for j in range(n) if kf[kk * n + j]]
+    nonneg += list(range(10 * n, 11 * n)) if armature else []
     y = tau.reshape(-1)
     history, status = [], ""
     for _ in range(max(1, iterations)):
-        G, _ = _blocks(law, qd, theta, np.ones(n))
-        A = np.hstack([Yr.reshape(N * n, pr), _spread(G)])
-        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)]), n, nonneg, [], regularization, epsilon)
-        pi_r, c = sol[:pr], sol[pr:].reshape(m, n).T.copy()
+        G = _blocks(law, qd, theta, np.ones(n), q, qdd)[0]
+        A = np.hstack([Yr.reshape(N * n, pr), _spread(G)[:, kf]])
+        sol, status = _lmi_fit(cp, solver, A, y, np.concatenate([prior, c.T.reshape(-1)[kf]]), n, nonneg, [], regularization, epsilon,
+                              pulled=pr)
+        cf = np.zeros(m * n)
+        cf[kf] = sol[pr:]
+        pi_r, c = sol[:pr], cf.reshape(m, n).T
         e = tau - Yr @ pi_r
         for j in range(n):
-            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j])
+            c[j], theta[j] = _fit_joint_friction(law, qd[:, j], e[:, j], c[j], theta[j], q[:, j], qdd[:, j], keep[j] > 0)
         fit = FrictionFit(law, c.copy(), theta.copy(), np.full_like(c, np.nan), np.full_like(theta, np.nan))
-        history.append(float(np.linalg.norm(e - fit.torque(qd)) / np.linalg.norm(tau)))
+        history.append(float(np.linalg.norm(e - fit.torque(qd, q, qdd)) / np.linalg.norm(tau)))
         if len(history) > 1 and history[-2] - history[-1] < 1e-4 * history[-2]:
             break
     new = robot.with_dynamic_parameters(pi_r[: 10 * n])
