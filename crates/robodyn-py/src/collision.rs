@@ -56,7 +56,7 @@ fn make_shape(kind: &str, params: &[f64], points: Option<&Bound<'_, PyAny>>) -> 
 
 impl PyCollisionModel {
     /// check that the objects' bodies exist in `model` (the robot may have been rebuilt)
-    fn checked(&self, model: &robodyn::Model) -> PyResult<Arc<GeometryModel>> {
+    pub(crate) fn checked(&self, model: &robodyn::Model) -> PyResult<Arc<GeometryModel>> {
         let n = model.nv();
         if let Some(o) = self.inner.objects.iter().find(|o| o.body.is_some_and(|b| b >= n)) {
             return Err(errors::what::<errors::ModelError>("collision", format!("collision object '{}' sits on body {} but the robot has {n} joints", o.name, o.body.unwrap_or(0))));

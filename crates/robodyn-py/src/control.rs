@@ -11,7 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use rayon::prelude::*;
 use robodyn::control::controllers::{AntiWindup, OrientationError, Regressor};
-use robodyn::control::{simulate, BuiltIn, Controller, CtrlIn, Gain, Law, Method, Reference, Signal, SimOutput, SimSetup};
+use crate::collision::PyCollisionModel;
+use robodyn::control::{simulate, BuiltIn, ObstacleTask, Controller, CtrlIn, Gain, Law, Method, Reference, Signal, SimOutput, SimSetup};
 use robodyn::dynamics::options::DynOptions;
 use robodyn::math::Vec3;
 use robodyn::{Data, Model};
@@ -101,7 +102,8 @@ fn gravity(d: &Bound<'_, PyDict>, model: &Model) -> PyResult<Vec3> {
 }
 
 /// a built-in law from its dictionary ("kind" and the gains)
-fn law_from(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Law> {
+fn law_from(d: &Bound<'_, PyDict>, model: &Model) -> PyResult<Law> {
+    let n = model.nv();
     let kind = str_or(d, "kind", "")?;
     Ok(match kind.as_str() {
         "pid" => {
@@ -137,6 +139,7 @@ fn law_from(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Law> {
                 null_kd: f64_or(d, "null_kd", 0.0)?,
                 posture: vec_or(d, "posture", vec![0.0; n])?,
                 cartesian,
+                obstacles: obstacles_from(d, model)?,
             }
         }
         "sliding_mode" => Law::SlidingMode { lam: gain(d, "lam", n, None)?, k: need_vec(d, "k")?, phi: need_vec(d, "boundary")? },
@@ -158,11 +161,26 @@ fn law_from(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Law> {
     })
 }
 
+/// the obstacle task of resolved-acceleration control: d["obstacles"] a `_core.CollisionModel`
+/// (the robot's objects and the scene's, with their pairs), its damper settings beside it
+fn obstacles_from(d: &Bound<'_, PyDict>, model: &Model) -> PyResult<Option<ObstacleTask>> {
+    let Some(o) = d.get_item("obstacles")?.filter(|o| !o.is_none()) else { return Ok(None) };
+    let cm = o.extract::<PyRef<'_, PyCollisionModel>>().map_err(|_| bad_setting("obstacles: expected a collision model (robodyn builds it from obstacles=scene)"))?;
+    let geom = cm.checked(model)?;
+    Ok(Some(ObstacleTask {
+        geom,
+        safety: f64_or(d, "safety", 0.02)?,
+        influence: f64_or(d, "influence", 0.1)?,
+        kp: f64_or(d, "obstacle_kp", 25.0)?,
+        kd: f64_or(d, "obstacle_kd", 10.0)?,
+        damping: f64_or(d, "obstacle_damping", 1e-4)?,
+    }))
+}
+
 /// a built-in controller on (a copy of) `model`
 fn builtin_from(model: &Model, d: &Bound<'_, PyDict>) -> PyResult<BuiltIn> {
-    let n = model.nv();
     let opts = DynOptions { gravity: gravity(d, model)?, friction: bool_or(d, "friction", false)?, armature: bool_or(d, "armature", true)? };
-    BuiltIn::new(model.clone(), opts, law_from(d, n)?).map_err(err)
+    BuiltIn::new(model.clone(), opts, law_from(d, model)?).map_err(err)
 }
 
 fn reference_from(d: &Bound<'_, PyDict>, n: usize) -> PyResult<Reference> {

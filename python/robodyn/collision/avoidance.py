@@ -20,7 +20,7 @@ import scipy.sparse as sp
 
 from ..errors import IKError, RangeError
 
-__all__ = ["ik_step", "ik_avoid", "track_line"]
+__all__ = ["ik_step", "ik_avoid", "track_poses", "track_line"]
 
 
 def _pose_error(T, Td):
@@ -51,9 +51,10 @@ def _qp(H, g, A, b, E=None, f=None):
 
 
 def ik_step(robot, q, Td, scene=None, safety=0.02, influence=0.1, gain=0.5, method="qp",
-            damping=1e-6, q_near=None, null_gain=0.05, max_dq=0.2, avoid=True):
+            damping=1e-6, q_near=None, null_gain=0.05, max_dq=0.2, avoid=True, null=True):
     """one step from q toward the pose Td (``avoid=False``: no distance constraint, the plain
-    damped least squares with the posture term): (dq, smallest distance at q)"""
+    damped least squares with the posture term; ``null=False``: no posture or repulsion term, the
+    smallest step that meets the task and the dampers): (dq, smallest distance at q)"""
     if not influence > safety >= 0:
         raise RangeError(f"avoidance: needs influence > safety >= 0, got influence {influence}, safety {safety}")
     e = _pose_error(robot.fk(q), Td)
@@ -70,6 +71,8 @@ def ik_step(robot, q, Td, scene=None, safety=0.02, influence=0.1, gain=0.5, meth
     # the influence distance (the null-space objective of both methods)
     w = np.clip((influence - d) / (influence - safety), 0, None) * near
     push = (w[:, None] * Jd).sum(axis=0) if len(d) else np.zeros(n)
+    if not null:
+        posture, push = np.zeros(n), np.zeros(n)
     if method == "qp":
         posture = posture + gain * push
         H = 2 * (J.T @ J + damping * np.eye(n) + 1e-5 * np.eye(n))
@@ -121,23 +124,38 @@ def ik_avoid(robot, Td, q0, scene=None, safety=0.02, influence=0.1, gain=0.5, me
     return res
 
 
+def track_poses(robot, q0, poses, scene=None, safety=0.02, influence=0.1, gain=0.5, method="qp", avoid=True,
+                iters=30, q_near=None, tol=1e-10):
+    """the tool through the poses ``poses`` (K, 4, 4) in turn from q0, each sample solved from the
+    previous one by :func:`ik_step` (the task as an equality, the clearance in its null space),
+    then corrected by the smallest steps that meet the pose to ``tol`` (at most ``iters``): the
+    spare joints take one step per sample, so the joint path stays smooth. Returns (q (K+1, n) with q0 first,
+    tool position error per sample [m], orientation error per sample [rad], clearance per sample
+    [m])"""
+    q = np.array(q0, dtype=float)
+    qs, errs, rots, clear = [q.copy()], [0.0], [0.0], [float(robot.min_distance(q, scene))]
+    for Td in poses:
+        for it in range(iters):
+            dq, _ = ik_step(robot, q, Td, scene, safety, influence, gain, method, q_near=q_near, avoid=avoid, null=it == 0)
+            q = q + dq
+            e = _pose_error(robot.fk(q), Td)
+            if np.abs(dq).max() < 1e-10 or np.linalg.norm(e) < tol:
+                break
+        e = _pose_error(robot.fk(q), Td)
+        qs.append(q.copy())
+        errs.append(float(np.linalg.norm(e[:3])))
+        rots.append(float(np.linalg.norm(e[3:])))
+        clear.append(float(robot.min_distance(q, scene)))
+    return np.array(qs), np.array(errs), np.array(rots), np.array(clear)
+
+
 def track_line(robot, q0, p1, steps=200, scene=None, safety=0.02, influence=0.1, gain=0.5, method="qp",
                avoid=True, iters=30, q_near=None):
     """the tool from its pose at q0 along the straight line to position ``p1`` (orientation kept),
     converted to joints: (q (steps+1, n), path error per sample [m], clearance per sample [m])"""
     T0 = robot.fk(q0)
-    p0 = T0[:3, 3]
-    q = np.array(q0, dtype=float)
-    qs, errs, clear = [q.copy()], [0.0], [float(robot.min_distance(q, scene))]
-    for s in np.linspace(0, 1, steps + 1)[1:]:
-        Td = T0.copy()
-        Td[:3, 3] = p0 + s * (np.asarray(p1) - p0)
-        for _ in range(iters):
-            dq, _ = ik_step(robot, q, Td, scene, safety, influence, gain, method, q_near=q_near, avoid=avoid)
-            q = q + dq
-            if np.abs(dq).max() < 1e-10:
-                break
-        qs.append(q.copy())
-        errs.append(float(np.linalg.norm(robot.fk(q)[:3, 3] - Td[:3, 3])))
-        clear.append(float(robot.min_distance(q, scene)))
-    return np.array(qs), np.array(errs), np.array(clear)
+    poses = np.repeat(T0[None], steps, axis=0)
+    s = np.linspace(0, 1, steps + 1)[1:, None]
+    poses[:, :3, 3] = T0[:3, 3] + s * (np.asarray(p1, float) - T0[:3, 3])
+    q, errs, _, clear = track_poses(robot, q0, poses, scene, safety, influence, gain, method, avoid, iters, q_near)
+    return q, errs, clear

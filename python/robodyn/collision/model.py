@@ -16,7 +16,7 @@ from ..errors import RangeError, UnknownNameError
 from .scene import Scene, _pose
 from .shapes import HalfSpace, Shape
 
-__all__ = ["CollisionModel", "DistanceResult", "DroppedPair"]
+__all__ = ["CollisionModel", "DistanceResult", "DroppedPair", "carry_collision"]
 
 
 @dataclass(frozen=True)
@@ -219,6 +219,25 @@ class CollisionModel:
 
     def __repr__(self):
         return f"CollisionModel({len(self)} objects, {len(self._core.pairs)} pairs, {len(self.dropped)} dropped)"
+
+
+def carry_collision(src, dst) -> None:
+    """give ``dst`` (a robot rebuilt from ``src``: payload, tool, base, perturbed parameters...)
+    the collision geometry of ``src``: its objects, pairs, dropped pairs and SRDF pairs, placed on
+    the same links (an unread URDF's geometry stays unread); nothing when ``dst`` has fewer joints"""
+    if dst.dof < src.dof:
+        return
+    pending = src.__dict__.get("_collision_pending")
+    if pending is not None:
+        dst.__dict__["_collision_pending"] = pending
+        return
+    c = src.__dict__.get("_collision_model")
+    if c is None:
+        return
+    new = CollisionModel.__new__(CollisionModel)
+    new.__setstate__(c.__getstate__())
+    new._robot = dst
+    dst.__dict__["_collision_model"] = new
 
 
 class RobotCollisionMixin:

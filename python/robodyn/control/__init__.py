@@ -14,14 +14,14 @@ Rust loop; a Python callable ``controller(t, q, qd, ref) -> tau`` is accepted to
 True
 """
 from . import catalogue
-from ._common import ControlError
+from ._common import ClearanceWarning, ControlError
 from .controllers import (PD, PID, Adaptive, ComputedTorque, Controller, PDGravity, ResolvedAcceleration, Robust,
                           SlidingMode, StateFeedback, slotine_li_arm, slotine_li_reference)
 from .ilc import ILC, LearnResult, learn
 from .linear import Linearization, closed_loop_poles, linearize, linearize_fd
 from .sim import SimResult, sample_reference, scaled_parameters, simulate, simulate_batch, with_payload
 
-__all__ = ["ControlError", "Controller", "PID", "PD", "PDGravity", "StateFeedback", "ComputedTorque", "ResolvedAcceleration",
+__all__ = ["ControlError", "ClearanceWarning", "Controller", "PID", "PD", "PDGravity", "StateFeedback", "ComputedTorque", "ResolvedAcceleration",
            "SlidingMode", "Adaptive", "Robust", "ILC", "learn", "LearnResult", "linearize", "linearize_fd", "Linearization",
            "closed_loop_poles", "simulate", "simulate_batch", "SimResult", "with_payload", "scaled_parameters",
            "slotine_li_arm", "slotine_li_reference", "sample_reference", "CONTROLLERS", "catalogue"]

@@ -22,6 +22,15 @@ class ControlError(RobodynError):
 ControlError.__module__ = "robodyn.control"
 
 
+class ClearanceWarning(UserWarning):
+    """A controller with an obstacle task let a collision pair come closer than its safety
+    distance (the tool task left too little null-space motion): the warning names the time,
+    the pair and the distance; ``SimResult.clearance_kept`` is False."""
+
+
+ClearanceWarning.__module__ = "robodyn.control"
+
+
 def number(value, what: str, **limits) -> float:
     """One number in its range (see :func:`robodyn.errors.check_number`), or a ControlError naming
     ``what`` and the range.

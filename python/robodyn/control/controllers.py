@@ -12,7 +12,7 @@ import numpy as np
 
 from ..errors import as_floats
 
-from ._common import ControlError, as_matrix, gain, number, vector
+from ._common import ClearanceWarning, ControlError, as_matrix, gain, number, vector
 
 
 class Controller:
@@ -255,6 +255,21 @@ class ResolvedAcceleration(Controller):
     ``t -> (T_d (4, 4), twist_d (6,), accel_d (6,))`` in the base frame. Gains Kp [1/s^2],
     Kd [1/s], scalar or (rows,) or (rows, rows).
 
+    Obstacles (``obstacles=scene``, a :class:`robodyn.collision.Scene`; the robot needs collision
+    geometry): a second task below the tool task (task priority, Nakamura, Hanafusa & Yoshikawa
+    1987), run inside the Rust loop. Every collision pair k (the robot's own pairs and robot x
+    obstacles) closer than ``influence`` d_i [m] must keep the acceleration-level velocity damper
+    d_ddot_k >= a_k = -k_p,o (d_k - d_s) - k_d,o d_dot_k (d_s = ``safety`` [m], k_p,o =
+    ``obstacle_kp`` [1/s^2], k_d,o = ``obstacle_kd`` [1/s], critically damped at k_d,o =
+    2 sqrt(k_p,o)). The tool-and-posture acceleration qdd_0 is corrected by the smallest dq in
+    the tool task's null space N_1 that meets every damper: min |dq|^2 s.t.
+    J_d,k N_1 dq >= a_k - J_d,k qdd_0, solved by its dual (projected Gauss-Seidel), dq = G^T mu
+    with G = J_d N_1 and (G G^T + lambda_o^2 I) regularised by ``obstacle_damping`` lambda_o
+    [m/rad]; only the binding pairs act. The drift term J_d_dot qd is neglected.
+    The result records the smallest distance per sample (``res.clearance``, ``res.closest_pair``)
+    and says when the clearance could not be kept (``res.clearance_kept`` False and a
+    :class:`ClearanceWarning` naming the time and the pair).
+
     >>> import numpy as np, robodyn as rd
     >>> r = rd.models.puma560()
     >>> rac = rd.control.ResolvedAcceleration(r, kp=100, kd=20)
@@ -267,7 +282,9 @@ class ResolvedAcceleration(Controller):
     label = "resolved acceleration"
 
     def __init__(self, model=None, kp=100.0, kd=20.0, *, task: str = "pose", orientation: str = "axis-angle",
-                 damping: float = 0.0, null_kp: float = 0.0, null_kd: float = 0.0, posture=None, cartesian=None):
+                 damping: float = 0.0, null_kp: float = 0.0, null_kd: float = 0.0, posture=None, cartesian=None,
+                 obstacles=None, safety: float = 0.02, influence: float = 0.1, obstacle_kp: float = 25.0,
+                 obstacle_kd: float = 10.0, obstacle_damping: float = 1e-4):
         super().__init__(model)
         if task not in ("pose", "position"):
             raise ControlError(f"ResolvedAcceleration: task must be 'pose' or 'position', got {task!r}")
@@ -280,6 +297,20 @@ class ResolvedAcceleration(Controller):
         self.damping, self.null_kp, self.null_kd, self.posture = float(damping), float(null_kp), float(null_kd), posture
         self.cartesian = cartesian
         self.rows = 6 if task == "pose" else 3
+        self.obstacles = obstacles
+        self.safety = number(safety, "ResolvedAcceleration: safety", low=0.0, high=1e3, unit="m")
+        self.influence = number(influence, "ResolvedAcceleration: influence", low=0.0, high=1e3, unit="m")
+        if not self.influence > self.safety:
+            raise ControlError(f"ResolvedAcceleration: influence must be > safety, got influence {self.influence} m, safety {self.safety} m")
+        self.obstacle_kp = number(obstacle_kp, "ResolvedAcceleration: obstacle_kp", low=0.0, high=1e9, unit="1/s^2")
+        self.obstacle_kd = number(obstacle_kd, "ResolvedAcceleration: obstacle_kd", low=0.0, high=1e9, unit="1/s")
+        self.obstacle_damping = number(obstacle_damping, "ResolvedAcceleration: obstacle_damping", low=1e-12, high=1e6)
+        if obstacles is not None:
+            from ..collision import Scene
+            if not isinstance(obstacles, Scene):
+                raise ControlError(f"ResolvedAcceleration: obstacles must be a robodyn.collision.Scene, got {type(obstacles).__name__}")
+        #: the pair names (a, b) of the last law built with obstacles (SimResult names the closest)
+        self.pair_names: list = []
         gain(kp, self.rows, "kp")
         gain(kd, self.rows, "kd")
 
@@ -292,6 +323,14 @@ class ResolvedAcceleration(Controller):
              "null_kp": self.null_kp, "null_kd": self.null_kd, "posture": vector(posture, n, "posture")}
         if self.cartesian is not None and dt is not None:
             d["cartesian"], d["cartesian_h"] = _sample_cartesian(self.cartesian, dt, steps), dt / 2
+        if self.obstacles is not None:
+            core, pairs = m.collision._with(self.obstacles)
+            if not pairs:
+                raise ControlError("ResolvedAcceleration: obstacles given but the robot has no collision pairs "
+                                   "(give it geometry: Robot.from_urdf with <collision>, with_capsules, add_collision)")
+            self.pair_names = pairs
+            d.update(obstacles=core, safety=self.safety, influence=self.influence, obstacle_kp=self.obstacle_kp,
+                     obstacle_kd=self.obstacle_kd, obstacle_damping=self.obstacle_damping)
         return d
 
 

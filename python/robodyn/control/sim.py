@@ -7,6 +7,7 @@ qdd_d)``) runs in the same Rust loop, called back at each evaluation.
 from __future__ import annotations
 
 import csv
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -14,7 +15,7 @@ import numpy as np
 from ..errors import as_floats
 
 from .. import _core
-from ._common import ControlError, number, units, vector
+from ._common import ClearanceWarning, ControlError, number, units, vector
 from .controllers import Controller, ResolvedAcceleration
 
 
@@ -303,7 +304,8 @@ class SimResult:
     ``qd_ref``, ``qdd_ref``, ``error`` = q_ref - q, ``error_rate`` = qd_ref - qd (K+1, n);
     ``states`` (K+1, m) the controller's internal states (integrators, a_hat); for task-space
     controllers ``x`` (K+1, 7) the tool pose [p; quaternion w x y z] and ``x_error`` (K+1, 6)
-    [position error; orientation error]. Metrics: ``rms_error``, ``max_error``,
+    [position error; orientation error]; with an obstacle task ``clearance`` (K+1,) the smallest
+    pair distance [m], ``closest_pair`` its names per sample and ``clearance_kept`` (all >= safety). Metrics: ``rms_error``, ``max_error``,
     ``settling_time()``, ``peak_torque``, ``energy``; ``plot()``, ``to_csv()``, ``summary()``.
 
     >>> import robodyn as rd
@@ -329,6 +331,24 @@ class SimResult:
         self.x_error = task[:, 7:13] if task.shape[1] else None
         self.error = self.q_ref - self.q
         self.error_rate = self.qd_ref - self.qd
+        self.clearance = self.closest_pair = self.clearance_kept = None
+        if task.shape[1] > 13:
+            self._obstacle_record(task[:, 13], task[:, 14].astype(int))
+
+    def _obstacle_record(self, clearance, pair):
+        """the obstacle task's record: smallest distance per sample [m], its pair; a warning
+        when it fell below the safety distance"""
+        c = self.controller
+        names = getattr(c, "pair_names", [])
+        self.clearance = clearance
+        self.closest_pair = [names[k] if 0 <= k < len(names) else None for k in pair]
+        self.clearance_kept = bool(clearance.min() >= c.safety - 1e-6)
+        if not self.clearance_kept:
+            k = int(np.argmin(clearance))
+            a, b = self.closest_pair[k] or ("?", "?")
+            warnings.warn(f"{self.label}: the clearance fell to {clearance[k] * 1e3:.1f} mm < safety {c.safety * 1e3:.1f} mm "
+                          f"at t = {self.t[k]:.3f} s ({a} - {b}): the tool task leaves too little null-space motion",
+                          ClearanceWarning, stacklevel=4)
 
     @property
     def n(self) -> int:

@@ -29,7 +29,7 @@ from .taskspace import RobotTaskSpaceMixin
 from .joints import JointSpec, build_from_joints
 from . import links as _links_module
 from .links import DHLink, _coulomb_column, _coulomb_of_desc
-from ..collision.model import RobotCollisionMixin
+from ..collision.model import RobotCollisionMixin, carry_collision
 from ..collision.loading import attach_urdf_collision
 
 __all__ = ["DHLink", "Robot"]
@@ -298,6 +298,7 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
         core.gravity = overrides.get("gravity", self.gravity)
         new = type(self)(core, name=self.name, links=self.links, convention=self.convention,
                          configs=self._user_configs(), source=self.source, description=self.description)
+        carry_collision(self, new)
         return new
 
     def _user_configs(self) -> dict:
@@ -310,6 +311,7 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
                                  configs=self._user_configs(), source=self.source, description=self.description)
         new.gravity = self.gravity if gravity is None else gravity
         new._desc = new._describe()
+        carry_collision(self, new)
         return new
 
     def _link_inertial(self, i: int):

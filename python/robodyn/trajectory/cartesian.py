@@ -501,7 +501,8 @@ def _describe(T):
 
 
 def cartesian_to_joint(robot, path, q0, *, t=None, rate=None, mask=None, ik=None, tol=1e-11,
-                       max_step=0.2, min_sigma=1e-3, qlim=None, vmax=None, amax=None, check=None):
+                       max_step=0.2, min_sigma=1e-3, qlim=None, vmax=None, amax=None, check=None,
+                       obstacles=None, safety=0.02, influence=0.1, q_near=None, path_tol=1e-4):
     """Convert a Cartesian path to a joint trajectory by IK, sample by sample.
 
     Each sample is solved seeded with the previous solution (the first with ``q0``), so the
@@ -514,6 +515,15 @@ def cartesian_to_joint(robot, path, q0, *, t=None, rate=None, mask=None, ik=None
     squares ``dls_ik``), ``"robot"`` or ``"dls"``.  ``mask`` (6 weights, x y z rx ry rz) selects
     the task rows for robots with fewer than 6 joints.  Samples: ``path.t``, or ``t`` / ``rate``.
     The joint trajectory interpolates the samples with a C2 cubic spline.
+
+    Obstacles (``obstacles=scene``, a :class:`robodyn.collision.Scene`; the robot needs collision
+    geometry): for a redundant arm every sample is solved from the previous one by the velocity
+    damper QP of :func:`robodyn.collision.avoidance.ik_step` — the pose as an equality, every
+    collision pair kept ``safety`` [m] apart (pairs within ``influence`` [m] are constrained) by
+    the spare joints, which are otherwise drawn to ``q_near`` (default q0). An ``IKError`` naming
+    the time and the pair is raised when the clearance cannot be kept, or when the tool leaves
+    the path by more than ``path_tol`` (m, and rad for the orientation); ``traj.info`` holds
+    ``clearance``, ``path_error`` and ``orientation_error`` per sample.
 
     Limits: with ``check=True`` (default when ``vmax``/``amax``/``qlim`` are given) the result is
     checked against ``qlim`` (default ``robot.qlim``), ``vmax`` and ``amax``; the violations are
@@ -549,6 +559,9 @@ def cartesian_to_joint(robot, path, q0, *, t=None, rate=None, mask=None, ik=None
     else:
         ts = path.t
     poses = path.evaluate(ts)[0]
+    if obstacles is not None:
+        return _finish(robot, _avoiding(robot, ts, poses, q_prev, obstacles, safety, influence, q_near, path_tol, max_step),
+                       path, qlim, vmax, amax, check)
     Q = np.zeros((len(ts), n))
     worst = 0.0
     for k, (tk, Td) in enumerate(zip(ts, poses)):
@@ -586,7 +599,42 @@ def cartesian_to_joint(robot, path, q0, *, t=None, rate=None, mask=None, ik=None
         q_prev = q
         worst = max(worst, err)
     traj = _from_samples(ts, Q, "cartesian")
-    traj.info.update(path=path, ik_residual=worst, ik=ik)
+    traj.info.update(ik_residual=worst, ik=ik)
+    return _finish(robot, traj, path, qlim, vmax, amax, check)
+
+
+def _avoiding(robot, ts, poses, q0, scene, safety, influence, q_near, path_tol, max_step):
+    """the joint trajectory of the poses with obstacles avoided by the spare joints (the velocity
+    damper QP, :func:`robodyn.collision.avoidance.track_poses`), checked: the tool on the path to
+    ``path_tol``, every pair ``safety`` apart, no joint jumping more than ``max_step``"""
+    from ..collision.avoidance import track_poses
+
+    q_near = q0 if q_near is None else _checks.as_vector("q_near", q_near)
+    Q, err, rot, clear = track_poses(robot, q0, poses, scene, safety=safety, influence=influence, q_near=q_near)
+    Q, err, rot, clear = Q[1:], err[1:], rot[1:], clear[1:]
+    k = int(np.argmax(np.maximum(err, rot)))
+    if max(err[k], rot[k]) > path_tol:
+        raise IKError(f"cartesian_to_joint: the tool leaves the path by {err[k]:.3g} m, {rot[k]:.3g} rad (> path_tol={path_tol:g}) "
+                      f"at t={ts[k]:.6g} s, pose {_describe(poses[k])}: the pose and the clearance cannot both be kept")
+    k = int(np.argmin(clear))
+    if clear[k] < safety - 1e-9:
+        d, (a, b) = robot.distances(Q[k], scene).closest()
+        raise IKError(f"cartesian_to_joint: cannot keep the clearance: {a} - {b} at {d * 1e3:.2f} mm < safety "
+                      f"{safety * 1e3:.2f} mm at t={ts[k]:.6g} s, pose {_describe(poses[k])}")
+    steps = np.abs(np.diff(np.vstack([q0, Q]), axis=0)).max(axis=1)
+    k = int(np.argmax(steps))
+    if steps[k] > max_step:
+        raise SingularError(f"cartesian_to_joint: a joint jumps {steps[k]:.3g} rad or m (> max_step={max_step:g}) at t={ts[k]:.6g} s "
+                            "while avoiding the obstacles - sample more densely (rate) or change the path")
+    traj = _from_samples(ts, Q, "cartesian")
+    traj.info.update(ik="avoidance (velocity damper QP)", ik_residual=float(err.max()), clearance=clear, path_error=err,
+                     orientation_error=rot, safety=safety)
+    return traj
+
+
+def _finish(robot, traj, path, qlim, vmax, amax, check):
+    """the path and, when asked, the limit check in ``traj.info``"""
+    traj.info["path"] = path
     if check is None:
         check = vmax is not None or amax is not None or qlim is not None
     if check:

@@ -3,6 +3,7 @@
 use super::gain::Gain;
 use crate::math::linalg::{cholesky, cholesky_solve};
 use super::shared::law_torque;
+use super::obstacles::{ObstacleTask, ObstacleWork};
 use super::signal::Signal;
 use crate::dynamics::kernels::fd::{by_dim, dim};
 use crate::dynamics::rnea::{gravity_torques, inverse_dynamics};
@@ -136,7 +137,9 @@ pub enum Law {
     ComputedTorque { kp: Gain, kd: Gain, ki: Gain },
     /// xdd* = xdd_d + Kd (xd_d - xd) + Kp e_x; qdd* = J#(xdd* - Jdot qd) + (I - J# J)(Kn (q_n - q) - Dn qd);
     /// tau = M qdd* + C qd + g. J# = J^T (J J^T + damping^2 I)^-1; `task_rows` 3 (position) or 6.
-    ResolvedAcceleration { kp: Gain, kd: Gain, task_rows: usize, orientation: OrientationError, damping: f64, null_kp: f64, null_kd: f64, posture: Vec<f64>, cartesian: Option<CartesianReference> },
+    /// `obstacles`: the obstacle task below the tool task (`obstacles.rs`), which overrides the
+    /// posture where a pair would close too fast.
+    ResolvedAcceleration { kp: Gain, kd: Gain, task_rows: usize, orientation: OrientationError, damping: f64, null_kp: f64, null_kd: f64, posture: Vec<f64>, cartesian: Option<CartesianReference>, obstacles: Option<ObstacleTask> },
     /// s = e_dot + Lambda e; tau = M(q) (qdd_d + Lambda e_dot + K sat(s / phi)) + C qd + g, so that with
     /// the exact model s_dot = -K sat(s / phi) (K, phi per joint; phi = 0: sign)
     SlidingMode { lam: Gain, k: Vec<f64>, phi: Vec<f64> },
@@ -163,8 +166,14 @@ struct Work {
     rw: Option<RegressorWork>,
     jm: [f64; 36],
     xr: [f64; 19],
-    task: [f64; 13],
+    /// p, quat, e_p, e_o; with obstacles also the smallest distance [m] and its pair (-1: none)
+    task: [f64; TASK_OBSTACLES],
+    ow: Option<ObstacleWork>,
 }
+
+/// task-record values of resolved-acceleration control without and with the obstacle task
+const TASK_POSE: usize = 13;
+const TASK_OBSTACLES: usize = 15;
 
 /// a built-in law on its own model (which may differ from the plant)
 #[derive(Clone, Debug)]
@@ -220,7 +229,10 @@ impl BuiltIn {
                 check_len("state-feedback gain K (n x 2n)", k, 2 * n * n)?;
                 check_len("u0", u0, n)?;
             }
-            Law::ResolvedAcceleration { kp, kd, task_rows, damping, posture, cartesian, null_kp, null_kd, .. } => {
+            Law::ResolvedAcceleration { kp, kd, task_rows, damping, posture, cartesian, null_kp, null_kd, obstacles, .. } => {
+                if let Some(o) = obstacles {
+                    o.check(&model)?;
+                }
                 if *task_rows != 3 && *task_rows != 6 {
                     return Err(Error::OutOfRange { what: "task".into(), detail: format!("3 (position) or 6 (pose) task rows, got {task_rows}") });
                 }
@@ -266,7 +278,12 @@ impl BuiltIn {
             }
         }
         let data = Data::new(&model);
-        let w = Work { e: vec![0.0; n], ed: vec![0.0; n], a: vec![0.0; n], t1: vec![0.0; 2 * n], t2: vec![0.0; n], y: vec![0.0; n * p.max(1)], ya: vec![0.0; p], rw: None, jm: [0.0; 36], xr: [0.0; 19], task: [0.0; 13] };
+        let w = Work { e: vec![0.0; n], ed: vec![0.0; n], a: vec![0.0; n], t1: vec![0.0; 2 * n], t2: vec![0.0; n], y: vec![0.0; n * p.max(1)], ya: vec![0.0; p], rw: None, jm: [0.0; 36], xr: [0.0; 19], task: [0.0; TASK_OBSTACLES], ow: None };
+        let ow = match &law {
+            Law::ResolvedAcceleration { obstacles: Some(o), .. } => Some(o.work(n)),
+            _ => None,
+        };
+        let w = Work { ow, ..w };
         Ok(BuiltIn { model, data, opts, law, w })
     }
 
@@ -333,11 +350,16 @@ impl Controller for BuiltIn {
     }
 
     fn task_dim(&self) -> usize {
-        if matches!(self.law, Law::ResolvedAcceleration { .. }) { 13 } else { 0 }
+        match &self.law {
+            Law::ResolvedAcceleration { obstacles: Some(_), .. } => TASK_OBSTACLES,
+            Law::ResolvedAcceleration { .. } => TASK_POSE,
+            _ => 0,
+        }
     }
 
     fn task_record(&self, out: &mut [f64]) {
-        out[..13].copy_from_slice(&self.w.task);
+        let k = out.len().min(TASK_OBSTACLES);
+        out[..k].copy_from_slice(&self.w.task[..k]);
     }
 
     fn shares_dynamics(&self) -> Option<(&Model, &DynOptions)> {
@@ -472,7 +494,7 @@ impl BuiltIn {
     /// resolved-acceleration control (Siciliano et al. 2009, §8.6.3; Luh, Walker & Paul 1980)
     fn resolved_acceleration(&mut self, c: &CtrlIn<'_>, tau: &mut [f64]) -> Result<()> {
         let n = self.model.nv();
-        let Law::ResolvedAcceleration { kp, kd, task_rows, orientation, damping, null_kp, null_kd, posture, cartesian } = &self.law else { unreachable!() };
+        let Law::ResolvedAcceleration { kp, kd, task_rows, orientation, damping, null_kp, null_kd, posture, cartesian, obstacles } = &self.law else { unreachable!() };
         let (m, model, data, w) = (*task_rows, &self.model, &mut self.data, &mut self.w);
         // the desired pose, twist and acceleration: sampled, or from the joint reference by
         // x_d = FK(q_d), xd_d = J(q_d) qd_d, xdd_d = J(q_d) qdd_d + Jdot qd_d
@@ -543,14 +565,18 @@ impl BuiltIn {
             for j in 0..n {
                 w.t2[j] = null_kp * (posture[j] - c.q[j]) - null_kd * c.qd[j];
             }
-            let mut jz = [0.0; 6];
-            for i in 0..m {
-                jz[i] = (0..n).map(|j| data.jac[(i, j)] * w.t2[j]).sum();
-            }
-            cholesky_solve(&w.jm[..m * m], m, &mut jz[..m]);
+            null_project(&data.jac, &w.jm[..m * m], m, &mut w.t2[..n]);
             for j in 0..n {
-                w.a[j] += w.t2[j] - (0..m).map(|i| data.jac[(i, j)] * jz[i]).sum::<f64>();
+                w.a[j] += w.t2[j];
             }
+        }
+        // the obstacle task below the tool task, in its null space (obstacles.rs)
+        if let (Some(o), Some(ow)) = (obstacles, w.ow.as_mut()) {
+            o.measure(model, data, ow, c.q, c.qd)?;
+            let (jac, chol) = (&data.jac, &w.jm[..m * m]);
+            o.apply(ow, n, &mut w.a[..n], |v| null_project(jac, chol, m, v));
+            w.task[13] = ow.closest.0;
+            w.task[14] = ow.closest.1;
         }
         self.inverse_dynamics(c, tau);
         Ok(())
@@ -572,5 +598,19 @@ pub fn orientation_error(kind: OrientationError, rd: &Mat3, r: &Mat3) -> Vec3 {
             }
             eps_d * eta - eps * eta_d - eps_d.cross(&eps)
         }
+    }
+}
+
+/// v <- (I - J^T (J J^T + lambda^2 I)^-1 J) v, the null-space projector of the first `m` rows of
+/// `jac` with `chol` the Cholesky factor of J J^T + lambda^2 I (m x m)
+fn null_project(jac: &nalgebra::DMatrix<f64>, chol: &[f64], m: usize, v: &mut [f64]) {
+    let n = v.len();
+    let mut jz = [0.0; 6];
+    for i in 0..m {
+        jz[i] = (0..n).map(|j| jac[(i, j)] * v[j]).sum();
+    }
+    cholesky_solve(chol, m, &mut jz[..m]);
+    for j in 0..n {
+        v[j] -= (0..m).map(|i| jac[(i, j)] * jz[i]).sum::<f64>();
     }
 }

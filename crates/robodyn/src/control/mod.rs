@@ -6,6 +6,8 @@
 //!   feedforward tables), interpolated between samples.
 //! - `gain`: gains given as a scalar, n values (diagonal) or an n x n matrix.
 //! - `controllers`: the `Controller` trait and the built-in laws (`Law`).
+//! - `obstacles`: the obstacle task of resolved-acceleration control (an acceleration-level
+//!   velocity damper per collision pair in the tool task's null space).
 //! - `sim`: one generic loop (RK4 / semi-implicit Euler / explicit Euler), zero-order hold or
 //!   continuous control, the realism switches and divergence detection.
 //! - `shared`: M(q) and C qd + g computed once a stage for the controller and the plant when
@@ -18,12 +20,14 @@ pub mod controllers;
 pub mod gain;
 pub mod ilc;
 pub mod noise;
+pub mod obstacles;
 pub mod shared;
 pub mod signal;
 pub mod sim;
 
 pub use controllers::{BuiltIn, Controller, CtrlIn, Law};
 pub use gain::Gain;
+pub use obstacles::ObstacleTask;
 pub use signal::{Reference, Signal};
 pub use sim::{simulate, Method, SimOutput, SimSetup};
 
