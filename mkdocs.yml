@@ -77,6 +77,7 @@ nav:
       - 7 Dynamics: course/07_dynamics.ipynb
       - 8 Identification: course/08_identification.ipynb
       - 9 Control: course/09_control.ipynb
+      - 10 Redundancy and obstacle avoidance: course/10_redundancy.ipynb
   - API reference:
       - Robot: api/robot.md
       - Models: api/models.md

@@ -161,13 +161,12 @@ def test_rebuilt_robots_keep_their_collision_geometry(edit):
     }[edit]()
     assert len(new.collision) == len(r.collision) > 0
     assert _geometry(new) == _geometry(r)
-    scene = rd.collision.Scene()
+    scene, moved = rd.collision.Scene(), rd.collision.Scene()
     scene.add("post", rd.collision.Sphere(0.1), [0.5, 0.2, 0.3])
+    # the same shapes on the same links: distances agree (a new base: the post moved with the arm)
+    moved.add("post", rd.collision.Sphere(0.1), (new.base @ np.linalg.inv(r.base) @ [0.5, 0.2, 0.3, 1.0])[:3])
     q = r.configs["qn"]
-    # the same shapes on the same links: distances agree (a new base moves the post with the arm)
-    if edit == "with_base":
-        scene.move("post", (new.base @ np.linalg.inv(r.base) @ [0.5, 0.2, 0.3, 1.0])[:3])
-    assert np.allclose(new.distances(q, scene).distance, r.distances(q, scene).distance, atol=1e-12)
+    assert np.allclose(new.distances(q, moved).distance, r.distances(q, scene).distance, atol=1e-12)
     # the copy's geometry is its own
     new.add_collision(3, rd.collision.Sphere(0.02), name="extra")
     assert "extra" not in r.collision.names

@@ -12,7 +12,7 @@ NOTEBOOKS = sorted(COURSE.glob("*.ipynb"))
 
 
 def test_one_notebook_per_chapter():
-    assert [p.name[:2] for p in NOTEBOOKS] == [f"{k:02d}" for k in range(1, 10)]
+    assert [p.name[:2] for p in NOTEBOOKS] == [f"{k:02d}" for k in range(1, 11)]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
