@@ -24,9 +24,10 @@ __all__ = ["ik_step", "ik_avoid", "track_poses", "track_line"]
 
 
 def _pose_error(T, Td):
-    """[pd - p; rotation vector of Rd R^T] (base frame)"""
-    from ..trajectory.cartesian import pose_error
-    return pose_error(T, Td)
+    """[pd - p; rotation vector of Rd R^T] (base frame; ``trajectory.pose_error``, which sits
+    above this layer)"""
+    from ..spatial import log_so3
+    return np.concatenate([Td[:3, 3] - T[:3, 3], np.asarray(log_so3(Td[:3, :3] @ T[:3, :3].T), float)])
 
 
 def _qp(H, g, A, b, E=None, f=None):
