@@ -45,7 +45,7 @@ pub struct ObstacleTask {
     /// damper stiffness k_p [1/s^2] and damping k_d [1/s]
     pub kp: f64,
     pub kd: f64,
-    /// damping lambda_o of the obstacle task's pseudo-inverse [m/rad... : the rows' units]
+    /// damping lambda_o of the dual (G G^T + lambda_o^2 I), in the rows' units [m/rad]
     pub damping: f64,
 }
 
@@ -198,5 +198,79 @@ impl ObstacleTask {
                 break;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::{GeometryObject, Shape};
+    use crate::math::{Mat3, Vec3};
+    use crate::model::dh::{model_from_dh, Convention, DhLink};
+
+    /// a planar 2R arm (links 1 m) with a ball of 0.1 m at the tip of link 2 and a world ball
+    /// of 0.1 m at `obstacle`
+    fn setup(obstacle: Vec3) -> (Model, ObstacleTask) {
+        let rod = || {
+            let mut l = DhLink::revolute(1.0, 0.0, 0.0, 0.0);
+            l.mass = 1.0;
+            l.inertia = Mat3::from_diagonal(&Vec3::new(0.0, 0.1, 0.1));
+            l
+        };
+        let m = model_from_dh("2R", &[rod(), rod()], Convention::Standard, Se3::identity(), Se3::identity()).unwrap();
+        let mut g = GeometryModel::new();
+        let ball = |name: &str, link: &str, body, p: Vec3| GeometryObject {
+            name: name.into(), link: link.into(), body, placement: Se3::from_translation(p), in_body: Se3::identity(), shape: Arc::new(Shape::sphere(0.1).unwrap()),
+        };
+        g.add(&m, ball("tip", "link2", Some(1), Vec3::zeros())).unwrap();
+        g.add(&m, ball("post", "world", None, obstacle)).unwrap();
+        g.set_pairs(vec![(0, 1)]).unwrap();
+        (m, ObstacleTask { geom: Arc::new(g), safety: 0.05, influence: 0.3, kp: 25.0, kd: 10.0, damping: 1e-6 })
+    }
+
+    #[test]
+    fn the_binding_damper_is_met_with_the_smallest_correction() {
+        // the tip at (2, 0) moves toward a post at (2, 0.3): d = 0.1, d_dot = 0.5 m/s
+        let (m, task) = setup(Vec3::new(2.0, 0.3, 0.0));
+        let mut data = Data::new(&m);
+        let mut w = task.work(2);
+        let (q, qd) = ([0.0, 0.0], [0.25, 0.0]);
+        task.measure(&m, &mut data, &mut w, &q, &qd).unwrap();
+        let d = w.dist[0];
+        assert!((d - 0.1).abs() < 1e-12 && w.closest == (d, 0.0));
+        let rate = row_dot(&w.jd, 0, 2, &qd);
+        assert!((rate + 0.5).abs() < 1e-12, "{rate}");
+        // a = -25 (0.1 - 0.05) - 10 (-0.5) = 3.75 m/s^2 away: qdd = 0 violates it
+        assert!((w.a[0] - 3.75).abs() < 1e-12);
+        let mut qdd = [0.0, 0.0];
+        task.apply(&mut w, 2, &mut qdd, |_| {});
+        // met (to the damping), and along the gradient: the minimum-norm correction
+        assert!((row_dot(&w.jd, 0, 2, &qdd) - 3.75).abs() < 1e-9, "{qdd:?}");
+        let g = [w.jd[0], w.jd[1]];
+        assert!((qdd[0] * g[1] - qdd[1] * g[0]).abs() < 1e-12);
+        // moving away fast enough: no correction
+        let qd = [-0.25, 0.0];
+        task.measure(&m, &mut data, &mut w, &q, &qd).unwrap();
+        let mut qdd = [0.3, -0.1];
+        task.apply(&mut w, 2, &mut qdd, |_| {});
+        assert_eq!(qdd, [0.3, -0.1]);
+    }
+
+    #[test]
+    fn pairs_outside_the_influence_and_projected_rows_are_left_alone() {
+        // far post: nothing to do, even moving toward it
+        let (m, task) = setup(Vec3::new(2.0, 1.0, 0.0));
+        let mut data = Data::new(&m);
+        let mut w = task.work(2);
+        task.measure(&m, &mut data, &mut w, &[0.0, 0.0], &[0.25, 0.0]).unwrap();
+        let mut qdd = [0.0, 0.0];
+        task.apply(&mut w, 2, &mut qdd, |_| {});
+        assert_eq!(qdd, [0.0, 0.0]);
+        // a null space that holds no motion: the correction is zero too (no blow-up)
+        let (m, task) = setup(Vec3::new(2.0, 0.3, 0.0));
+        let mut w = task.work(2);
+        task.measure(&m, &mut data, &mut w, &[0.0, 0.0], &[0.25, 0.0]).unwrap();
+        task.apply(&mut w, 2, &mut qdd, |v| v.fill(0.0));
+        assert_eq!(qdd, [0.0, 0.0]);
     }
 }
