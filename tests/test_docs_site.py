@@ -21,11 +21,11 @@ def test_site_builds_strictly(tmp_path):
     r = subprocess.run([sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(site)], cwd=ROOT,
                        env=env, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    # the guides, the nine chapters and the API pages are all there
+    # the guides, the ten chapters and the API pages are all there
     for page in ["index.html", "viewer/index.html", "glossary/index.html", "api/robot/index.html",
                  *[f"course/{p.stem}/index.html" for p in sorted((ROOT / "docs" / "course").glob("*.ipynb"))]]:
         assert (site / page).exists(), page
-    assert len(list((site / "course").glob("*/index.html"))) == 9
+    assert len(list((site / "course").glob("*/index.html"))) == 10
     api = (site / "api" / "robot" / "index.html").read_text()
     # the Rust methods are documented with the class, from their docstrings
     for name in ("fk", "jacobian", "inverse_dynamics", "ik_analytic", "plot", "show"):
