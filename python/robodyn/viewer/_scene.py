@@ -15,6 +15,9 @@ LINK_COLOR = (90, 140, 200)
 JOINT_COLOR = (235, 140, 40)
 PRISMATIC_COLOR = (120, 190, 90)
 AXIS_COLOR = (200, 60, 60)
+BASE_COLOR = (70, 70, 80)
+#: a link in collision
+HIT_COLOR = (230, 30, 30)
 
 
 def _pose(T):
@@ -26,7 +29,7 @@ class RobotScene:
 
     def __init__(self, server, robot, q, prefix="/robot", *, opacity=None, color=LINK_COLOR,
                  frames=False, axes=True, meshes=True):
-        self.server, self.robot, self.prefix = server, robot, prefix
+        self.server, self.robot, self.prefix, self.color = server, robot, prefix, color
         sk = skeleton(robot, q)
         s = sk.scale
         self.scale = s
@@ -50,7 +53,8 @@ class RobotScene:
                 self.rails.append((i, sc.add_box(f"{prefix}/rail/{i}", color=(160, 160, 160),
                                                  dimensions=(0.5 * s, 0.5 * s, 1.0), opacity=opacity)))
             self.joints.append(h)
-        self.base = sc.add_cylinder(f"{prefix}/base", radius=2.0 * s, height=0.6 * s, color=(70, 70, 80),
+        self.kinds = [j.kind for j in sk.joints]
+        self.base = sc.add_cylinder(f"{prefix}/base", radius=2.0 * s, height=0.6 * s, color=BASE_COLOR,
                                     opacity=opacity, visible=links_visible)
         self.axes = None
         if axes and not ghost:
@@ -91,6 +95,20 @@ class RobotScene:
     def set_axes_visible(self, visible: bool) -> None:
         if self.axes is not None:
             self.axes.visible = visible
+
+    def set_hit(self, bodies) -> None:
+        """Draw the links of ``bodies`` (0-based joint indices; -1 the base) red, the others in
+        their own colours (the links in collision)."""
+        bodies = set(bodies)
+        if bodies == getattr(self, "_hit", set()):
+            return
+        self._hit = bodies
+        with self.server.atomic():
+            for k, h in enumerate(self.links):
+                h.color = HIT_COLOR if k // 3 in bodies else self.color
+            for i, h in enumerate(self.joints):
+                h.color = HIT_COLOR if i in bodies else (JOINT_COLOR if self.kinds[i] == "R" else PRISMATIC_COLOR)
+            self.base.color = HIT_COLOR if -1 in bodies else BASE_COLOR
 
     def update(self, q) -> None:
         """Move every node to configuration q."""

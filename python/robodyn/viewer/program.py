@@ -4,7 +4,14 @@ between them, as on a playback robot's teach pendant.
 Each waypoint says how the tool reaches it from the previous one:
 
 - ``"ptp"``: point to point in joint space (every joint starts and stops together), with the
-  program's ``profile`` — ``"quintic"`` or ``"trapezoidal"`` (LSPB) — under ``vmax``/``amax``;
+  program's ``profile`` — ``"quintic"`` or ``"trapezoidal"`` (LSPB) — under ``vmax``/``amax``,
+  or ``"fastest"``: each run of consecutive PTP waypoints becomes one C2 spline through them
+  (:func:`robodyn.trajectory.spline_path`), timed by TOPP-RA
+  (:func:`robodyn.trajectory.time_optimal`) under the robot's joint speed limits (else
+  ``vmax``), ``amax`` and, when the robot has dynamics and torque limits, its torque limits: the
+  arm passes through the waypoints without stopping, as fast as those limits allow (where
+  straight moves that stop at each waypoint, timed the same way, are faster — a spline
+  overshoots where a joint turns back — those are played; the segment's name says which);
 - ``"line"``: continuous path (CP), the tool on a straight line, orientation by SLERP;
 - ``"arc"``: CP on the circle through the previous waypoint, this one and the next (this one is
   the via point; the next waypoint ends the arc).
@@ -31,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 MOTIONS = ("ptp", "line", "arc")
-PROFILES = ("quintic", "trapezoidal")
+PROFILES = ("quintic", "trapezoidal", "fastest")
 FORMAT = "robodyn-program/1"
 
 
@@ -68,7 +75,8 @@ class Waypoint:
 @dataclass
 class Motion:
     """A sampled motion: times ``t`` (N,) [s], joints ``q`` (N, n), and ``segments``: the
-    (start time, motion name) of each move. Duck-typed like a Trajectory for the viewer.
+    (start time, motion name) of each move. Duck-typed like a Trajectory for the viewer (and
+    for :func:`robodyn.trajectory.check_collisions`: ``duration``, ``evaluate``).
 
     >>> import numpy as np, robodyn as rd
     >>> from robodyn.viewer import Program
@@ -82,18 +90,27 @@ class Motion:
     t: np.ndarray
     q: np.ndarray
     segments: list = field(default_factory=list)
+    #: set by the viewer: the first collision on the way (robodyn.trajectory.CollisionHit) or None
+    collision: object = None
 
     @property
     def duration(self) -> float:
         return float(self.t[-1]) if len(self.t) else 0.0
+
+    def evaluate(self, t):
+        """(q,) at times ``t`` (m,), linear between the samples, as the viewer plays it (so
+        :func:`robodyn.trajectory.check_collisions` checks what is shown)."""
+        t = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), self.t[0], self.t[-1])
+        return (np.column_stack([np.interp(t, self.t, self.q[:, j]) for j in range(self.q.shape[1])]),)
 
 
 @dataclass
 class Program:
     """A taught program for the robot named ``robot``.
 
-    ``profile`` ("quintic" or "trapezoidal") shapes the PTP moves; ``vmax`` [rad/s or m/s per
-    joint] and ``amax`` limit them; ``cp_speed`` [m/s], ``cp_accel`` [m/s^2], ``cp_wmax``
+    ``profile`` ("quintic", "trapezoidal" or "fastest") shapes the PTP moves; ``vmax`` [rad/s or
+    m/s per joint] and ``amax`` limit them ("fastest" takes the robot's own speed limits where
+    its model has them, and its torque limits; it ignores waypoint durations); ``cp_speed`` [m/s], ``cp_accel`` [m/s^2], ``cp_wmax``
     [rad/s] limit the CP moves; ``rate`` [Hz] is the sampling of :meth:`motion`.
 
     >>> import numpy as np, pathlib, tempfile, robodyn as rd
@@ -194,6 +211,15 @@ class Program:
             elif w.motion == "line":
                 t, q = self._line(robot, q_start, w)
                 k += 1
+            elif self.profile == "fastest":
+                run = self._ptp_run(k)
+                t, q, how = self._fastest(robot, [q_start, *(self.waypoints[j].q for j in run)])
+                segs.append((t0, f"ptp-fastest ({how})"))
+                ts.append(t0 + t[1:])
+                qs.append(q[1:])
+                t0 += float(t[-1])
+                k = run[-1] + 1
+                continue
             else:
                 t, q = self._ptp(q_start, w)
                 k += 1
@@ -216,6 +242,84 @@ class Program:
         # the same plan, sampled at the program's rate
         tr = rt.ptp(q0, w.q, profile=self.profile, t=self._samples(dur), **kw)
         return tr.t, np.asarray(tr.q).reshape(len(tr.t), -1)
+
+    def _ptp_run(self, k):
+        """the indices of the consecutive PTP waypoints from ``k`` on (one fastest spline)"""
+        run = [k]
+        while run[-1] + 1 < len(self) and self.waypoints[run[-1] + 1].motion == "ptp":
+            run.append(run[-1] + 1)
+        return run
+
+    def fastest_limits(self, robot) -> dict:
+        """The limits the "fastest" profile times a run with: ``vlim`` (the robot's joint speed
+        limits where its model has them, else ``vmax``), ``alim`` (``amax``) and ``tau_limits``
+        (the robot's torque limits when it has dynamics and finite limits, else absent).
+
+        >>> import robodyn as rd
+        >>> from robodyn.viewer import Program
+        >>> lim = Program("panda").fastest_limits(rd.models.panda())
+        >>> lim["vlim"].tolist()[:5], lim["tau_limits"].tolist()[4]   # Franka's data sheet
+        ([2.175, 2.175, 2.175, 2.175, 2.61], 12.0)
+        >>> sorted(Program("puma").fastest_limits(rd.models.puma560()))  # no speed or torque limits in the model
+        ['alim', 'vlim']
+        """
+        desc = getattr(robot, "_desc", {})
+        n = robot.n
+        v = np.asarray(desc.get("vmax", np.full(n, np.inf)), dtype=float)
+        lim = {"vlim": np.where(np.isfinite(v) & (v > 0), v, self.vmax),
+               "alim": np.broadcast_to(np.asarray(self.amax, dtype=float), (n,)).copy()}
+        tau = np.asarray(desc.get("taumax", np.full(n, np.inf)), dtype=float)
+        has_dynamics = np.any(np.asarray(desc.get("mass", np.zeros(n)), dtype=float) > 0)
+        if has_dynamics and np.all(np.isfinite(tau)) and np.all(tau > 0):
+            lim["tau_limits"] = tau
+        return lim
+
+    def _fastest(self, robot, qs):
+        """TOPP-RA through ``qs`` (consecutive repeats dropped), sampled at the rate: the faster of
+        one spline through them all and straight moves that stop at each (a spline overshoots
+        where a joint turns back, so through is not always faster); (t, q, how)"""
+        w = [np.asarray(qs[0], dtype=float)]
+        for q in qs[1:]:
+            if not np.allclose(q, w[-1]):
+                w.append(np.asarray(q, dtype=float))
+        if len(w) < 2:
+            return np.array([0.0, 1e-3]), np.vstack([w[0], w[0]]), "through"
+        lim = self.fastest_limits(robot)
+        through = [self._time_optimal(robot, np.array(w), lim)]
+        stops = [self._time_optimal(robot, np.array(pair), lim) for pair in zip(w[:-1], w[1:])]
+        if len(w) > 2 and sum(tr.duration for tr in stops) < through[0].duration:
+            parts, how = stops, "stop at each"
+        else:
+            parts, how = through, "through"
+        ts, qs_out, t0 = [np.zeros(1)], [w[0][None]], 0.0
+        for tr in parts:
+            tr = tr.resample(np.linspace(0.0, tr.duration, self._samples(tr.duration)))
+            ts.append(t0 + tr.t[1:])
+            qs_out.append(np.asarray(tr.q).reshape(len(tr.t), -1)[1:])
+            t0 += tr.duration
+        return np.concatenate(ts), np.vstack(qs_out), how
+
+    @staticmethod
+    def _time_optimal(robot, w, lim):
+        """TOPP-RA along the C2 spline through waypoints ``w`` (m, n), knots spaced by the
+        joint-space distance between them (chord length: less overshoot than equal spacing)"""
+        from .. import trajectory as rt
+
+        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(w, axis=0), axis=1))])
+        return rt.time_optimal(rt.spline_path(w, s=chord / chord[-1]), robot, **lim)
+
+    def durations(self, robot) -> dict:
+        """The program's duration [s] with each PTP profile, e.g. ``{"quintic": 4.2,
+        "trapezoidal": 3.1, "fastest": 1.7}`` (the profile in use is unchanged)."""
+        out = {}
+        keep = self.profile
+        try:
+            for p in PROFILES:
+                self.profile = p
+                out[p] = self.motion(robot).duration
+        finally:
+            self.profile = keep
+        return out
 
     def _cp_limits(self, w):
         if w.duration is not None:

@@ -20,6 +20,7 @@ from .export import _Samples
 from ._geometry import (SLIDER_STEP, config_name, ends_label, joint_units, matrix_from_quat, quat_from_matrix,
                         slider_limits, slider_range, to_step)
 from ._scene import RobotScene
+from .collision_display import OBSTACLE_KINDS, CollisionDisplay
 from .program import MOTIONS, PROFILES, Program
 
 HOST = "127.0.0.1"
@@ -27,6 +28,8 @@ HOST = "127.0.0.1"
 CUSTOM = "-"
 #: sigma_min(J) [m/rad or 1] below which the readouts flag the pose "singular" (the Puma at qz: 1e-17)
 SINGULAR_SIGMA = 1e-3
+#: the margin [m] the taught program is checked with before it plays (trajectory.check_collisions)
+PROGRAM_MARGIN = 1e-4
 # viser draws a slider's number box 3rem wide: "-166.0" needs more
 _NUMBER_BOX_CSS = ".mantine-NumberInput-root { width: 4.25rem !important; }"
 
@@ -121,13 +124,18 @@ class Viewer:
     - ``q``: start configuration (default ``robot.qz``); set ``viewer.q`` to move the robot.
     - ``frames``: show every link frame (a checkbox toggles them); the tool frame is always drawn.
     - ``open_browser``: open the page in the default browser.
+    - ``obstacles``: a :class:`robodyn.collision.Scene` of world obstacles to show (the panel's
+      obstacles are added to it; dragging one moves it in the scene).
 
     The page has joint sliders (degrees for revolute, millimetres for prismatic joints, within
     the limits), a target gizmo that moves the tool through the IK (closed form with its branch
     where the arm has one, else numerical), live readouts (q, tool pose, manipulability,
     smallest singular value), a teach pendant (record / go to / update / delete waypoints, play
-    them back as PTP or CP motion, save/load a :class:`~robodyn.viewer.Program`) and a player
-    for anything :meth:`animate` is given.
+    them back as PTP (quintic, trapezoidal or fastest) or CP motion, save/load a
+    :class:`~robodyn.viewer.Program`), a player for anything :meth:`animate` is given and a
+    Collision panel (the robot's collision shapes on/off, obstacles added and dragged, the
+    closest pair drawn with its distance, links in collision red, a taught program checked for
+    collisions before it plays).
 
     Making a viewer starts its server, so the lines that make one are skipped here; what they
     are given runs:
@@ -146,7 +154,7 @@ class Viewer:
     """
 
     def __init__(self, robot, q=None, *, port: int = 8080, frames: bool = False, grid: bool = True,
-                 meshes: bool = True, open_browser: bool = False, verbose: bool = False):
+                 meshes: bool = True, open_browser: bool = False, verbose: bool = False, obstacles=None):
         from ._requires import require
 
         viser = require("viser")
@@ -176,7 +184,10 @@ class Viewer:
         self._tool_path: list = []
         self._last_motion = None
         self.ik_info = ""
+        self.program_collision = None
+        self._play_note = ""
         self._setup_scene(grid, frames, meshes)
+        self.collision = CollisionDisplay(self.server, robot, obstacles, on_move=lambda _: self._refresh_collision())
         self._setup_gui(frames)
         self._refresh()
         if open_browser:
@@ -259,6 +270,7 @@ class Viewer:
             self.gui_time = gui.add_slider("Time [s]", min=0.0, max=1.0, step=0.01, initial_value=0.0)
             self.gui_time.on_update(lambda _: self._on_seek())
             self.gui_status = gui.add_markdown("playback: idle")
+        self._setup_collision_gui()
         with gui.add_folder("Display", expand_by_default=False):
             cb = gui.add_checkbox("Link frames", frames)
             cb.on_update(lambda _: self.scene.set_frames_visible(cb.value))
@@ -285,6 +297,94 @@ class Viewer:
             gui.add_button("Save program").on_click(lambda _: self._save_gui())
             gui.add_button("Load program").on_click(lambda _: self._load_gui())
             self.gui_program = gui.add_markdown("no waypoints")
+            self.gui_durations = gui.add_markdown("duration: -")
+
+    def _setup_collision_gui(self):
+        gui = self.server.gui
+        reach = float(self.robot.reach())
+        with gui.add_folder("Collision", expand_by_default=False):
+            self.gui_collision = gui.add_checkbox("Collision geometry", False,
+                                                  hint="each link's collision shapes (robot.collision)")
+            self.gui_collision.on_update(lambda _: self.show_collision(self.gui_collision.value))
+            self.gui_obstacle_kind = gui.add_dropdown("Obstacle", list(OBSTACLE_KINDS), initial_value="sphere")
+            self.gui_obstacle_size = gui.add_number("Size [mm]", initial_value=round(200 * reach, -1), min=1.0,
+                                                    max=round(4000 * reach), step=1.0,
+                                                    hint="sphere: diameter, box: edge length")
+            gui.add_button("Add obstacle").on_click(
+                lambda _: self.add_obstacle(self.gui_obstacle_kind.value, self.gui_obstacle_size.value))
+            self.gui_obstacles = gui.add_dropdown("Obstacles", ["-"], initial_value="-")
+            gui.add_button("Remove obstacle").on_click(lambda _: self._remove_obstacle_gui())
+            self.gui_distance = gui.add_markdown(self._collision_text())
+
+    def show_collision(self, visible: bool = True) -> None:
+        """Show (or hide) each link's collision shapes, semi-transparent, moving with the links."""
+        self.collision.set_visible(visible)
+        if self.gui_collision.value != bool(visible):
+            self.gui_collision.value = bool(visible)
+        self._refresh_collision()
+
+    def add_obstacle(self, kind: str = "sphere", size_mm: float | None = None, position=None,
+                     name: str | None = None) -> str:
+        """Add an obstacle: a sphere (``size_mm`` its diameter) or a cube (its edge) at ``position``
+        (3,) [m] (default: beside the tool); it gets a drag gizmo and joins :attr:`obstacles`.
+        Returns its name (sphere1, box1, ...)."""
+        size_mm = self.gui_obstacle_size.value if size_mm is None else size_mm
+        if position is None:
+            position = self.robot.fk(self._q)[:3, 3] + [0.0, 0.3 * float(self.robot.reach()), 0.0]
+        name = self.collision.add_obstacle(kind, size_mm, position, name)
+        self._refresh_obstacles(select=name)
+        self._refresh_collision()
+        return name
+
+    def move_obstacle(self, name: str, position) -> None:
+        """Move obstacle ``name`` to ``position`` (3,) [m] (as dragging its gizmo does)."""
+        self.collision.move_obstacle(name, position)
+
+    def remove_obstacle(self, name: str) -> None:
+        self.collision.remove_obstacle(name)
+        self._refresh_obstacles()
+        self._refresh_collision()
+
+    def _remove_obstacle_gui(self):
+        if self.gui_obstacles.value in self.collision.scene.names:
+            self.remove_obstacle(self.gui_obstacles.value)
+
+    def _refresh_obstacles(self, select=None):
+        names = self.collision.scene.names or ["-"]
+        self.gui_obstacles.options = names
+        self.gui_obstacles.value = select if select in names else names[-1]
+
+    @property
+    def obstacles(self):
+        """The :class:`robodyn.collision.Scene` of the obstacles shown."""
+        return self.collision.scene
+
+    @property
+    def collision_state(self):
+        """What the Collision panel shows now (:class:`~robodyn.viewer.collision_display.CollisionState`):
+        the closest pair, its distance [m] and witness points, the objects and links in collision."""
+        return self.collision.state
+
+    def _refresh_collision(self):
+        with self._lock:
+            st = self.collision.update(self._q)
+            self.scene.set_hit(st.bodies)
+            self.gui_distance.content = self._collision_text()
+
+    def _collision_text(self) -> str:
+        if len(self.robot.collision) == 0:
+            return ("no collision geometry: load a URDF with `<collision>` elements or call "
+                    "`robot.with_capsules(radius)`")
+        st = self.collision.state
+        if st.pair is None:
+            return "closest pair: - (tick *Collision geometry* or add an obstacle)"
+        text = f"**closest pair** {st.label}"
+        if st.hits:
+            text += "  \n**in collision**: " + ", ".join(f"{a} - {b}" for a, b in st.hits)
+        if self.program_collision is not None:
+            h = self.program_collision
+            text += f"  \n**program** {_collision_note(h)}"
+        return text
 
     def _show_grid(self, visible):
         self.grid.visible = visible
@@ -298,6 +398,8 @@ class Viewer:
         with self._lock:
             self._q = q.copy()
             self.scene.update(q)
+            if self.collision.active or self.collision.state.bodies:
+                self._refresh_collision()
             if source != "slider":
                 self._syncing = True
                 try:
@@ -490,8 +592,38 @@ class Viewer:
         if profile is not None:
             prog.profile = profile
         m = prog.motion(self.robot)
-        self.animate(m, speed=speed, wait=wait, tool_path=True)
+        m.collision = self.check_program(m)
+        self._program_summary(prog, m)
+        note = "" if m.collision is None else f"; the program {_collision_note(m.collision)}"
+        self.animate(m, speed=speed, wait=False, tool_path=True)
+        self._play_note = note
+        self.gui_status.content = "playback: playing" + note
+        if wait:
+            self.wait()
         return m
+
+    def check_program(self, motion):
+        """The first time ``motion`` (a teach Motion or Trajectory) brings a pair of the robot's
+        collision objects, or the robot and an obstacle, within 0.1 mm
+        (:func:`robodyn.trajectory.check_collisions`): a CollisionHit (time [s], pair, distance,
+        collided) or None; shown in the Collision panel. None without collision geometry."""
+        from ..trajectory import check_collisions
+
+        hit = None
+        if len(self.robot.collision) and (self.robot.collision.pairs or len(self.collision.scene)):
+            hit = check_collisions(motion, self.robot, self.collision.scene, margin=PROGRAM_MARGIN)
+        self.program_collision = hit
+        self.gui_distance.content = self._collision_text()
+        return hit
+
+    def _program_summary(self, prog, m):
+        """the program's duration with each PTP profile beside the one played"""
+        try:
+            d = prog.durations(self.robot)
+        except ValueError:
+            d = {prog.profile: m.duration}
+        self.gui_durations.content = "duration: " + " · ".join(
+            f"{'**' if p == prog.profile else ''}{p} {v:.2f} s{'**' if p == prog.profile else ''}" for p, v in d.items())
 
     # --- animation ------------------------------------------------------------------------------
     def _samples_of(self, obj):
@@ -540,7 +672,8 @@ class Viewer:
     def _on_player_end(self, player):
         if self._tool_path:
             self.show_path(np.array(self._tool_path), name="tool_path_played")
-        self.gui_status.content = "playback: finished" if player.done else "playback: stopped"
+        self.gui_status.content = ("playback: finished" if player.done else "playback: stopped") + self._play_note
+        self._play_note = ""
 
     def wait(self, timeout: float | None = None) -> bool:
         """Block until the current animation ends; returns whether it finished."""
@@ -646,6 +779,7 @@ class Viewer:
     def close(self) -> None:
         """Stop any animation and the server."""
         self.stop()
+        self.collision.on_move = None
         with _quiet(not self._verbose):
             self.server.stop()
 
@@ -657,6 +791,12 @@ class Viewer:
 
     def __repr__(self):
         return f"Viewer({self.robot.name}, {self.url})"
+
+
+def _collision_note(hit) -> str:
+    """'collides at t = 1.23 s: a - b (-4.1 mm)' or 'comes within ... mm' of a CollisionHit"""
+    how = "collides" if hit.collided else f"comes within {PROGRAM_MARGIN * 1000:g} mm"
+    return f"{how} at t = {hit.time:.2f} s: {hit.pair[0]} - {hit.pair[1]} ({hit.distance * 1000:.1f} mm)"
 
 
 def _quiet(on: bool):
