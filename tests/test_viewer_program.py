@@ -117,3 +117,82 @@ def test_line_moves_on_arms_with_fewer_than_six_joints(model, q1, q2):
     u = (b - a) / np.linalg.norm(b - a)
     off_line = np.linalg.norm((P - a) - np.outer((P - a) @ u, u), axis=1)
     assert off_line.max() < 1e-6 and np.allclose(P[-1], b, atol=1e-6) and np.allclose(m.q[-1], q2, atol=1e-6)
+
+
+def _speeds(m):
+    """joint speeds and accelerations of a sampled Motion by finite differences"""
+    v = np.diff(m.q, axis=0) / np.diff(m.t)[:, None]
+    return v
+
+
+def test_fastest_profile_times_the_waypoints_by_topp_ra():
+    panda = rd.models.panda()
+    w = np.array([np.zeros(7), [0.5, 0.3, 0, -0.5, 0, 0.5, 0], [1.0, 0.5, 0, -1.2, 0, 1.0, 0.5]])
+    p = Program(panda.name)
+    for q in w:
+        p.record(q)
+    p.profile = "fastest"
+    m = p.motion(panda)
+    assert m.segments == [(0.0, "ptp-fastest (through)")]
+    assert np.allclose(m.q[0], w[0]) and np.allclose(m.q[-1], w[-1], atol=1e-9)
+    # the motion is rt.time_optimal along the chord-length spline through the waypoints, with
+    # the Panda's speed and torque limits (Franka's data sheet) and the program's amax (2 rad/s^2)
+    lim = p.fastest_limits(panda)
+    assert np.allclose(lim["vlim"], [2.175] * 4 + [2.61] * 3) and np.allclose(lim["tau_limits"], [87] * 4 + [12] * 3)
+    assert np.allclose(lim["alim"], 2.0)
+    chord = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(w, axis=0), axis=1))])
+    tr = rd.trajectory.time_optimal(rd.trajectory.spline_path(w, s=chord / chord[-1]), panda, **lim)
+    assert m.duration == pytest.approx(tr.duration, rel=1e-12)
+    assert tr.check_limits() == [], "the fastest motion breaks a limit"
+    # the spline passes the middle waypoint without stopping there
+    k = int(np.argmin(np.linalg.norm(m.q - w[1], axis=1)))
+    assert np.linalg.norm(m.q[k] - w[1]) < 0.05 and np.abs(_speeds(m)[k]).max() > 0.1
+    assert np.abs(_speeds(m)).max(axis=0).max() <= 1.001 * 2.61
+    # faster than both other profiles under the same program limits
+    d = p.durations(panda)
+    assert p.profile == "fastest" and set(d) == {"quintic", "trapezoidal", "fastest"}
+    assert d["fastest"] < 0.8 * d["trapezoidal"] < d["quintic"]
+
+
+def test_fastest_profile_stops_where_the_joints_turn_back(puma):
+    # q1 goes out and back: a spline through would overshoot P2, stopping there is faster
+    p = Program(puma.name, vmax=1.0, amax=2.0, profile="fastest")
+    for dq in (0.0, 0.5, -0.3):
+        p.record(puma.qz + dq)
+    m = p.motion(puma)
+    assert m.segments == [(0.0, "ptp-fastest (stop at each)")]
+    d = p.durations(puma)
+    # the Puma's model has no speed or torque limits: the program's, and then the stops are
+    # the trapezoids (1 rad/s, 2 rad/s^2: 0.5 rad in 1.0 s, 0.8 rad in 1.3 s), to the grid error
+    assert sorted(p.fastest_limits(puma)) == ["alim", "vlim"]
+    assert d["fastest"] == pytest.approx(2.3, rel=2e-4) and d["trapezoidal"] == pytest.approx(2.3)
+    k = int(np.argmin(np.abs(m.t - 1.0)))
+    assert np.allclose(m.q[k], puma.qz + 0.5, atol=1e-3)
+
+
+def test_ptp_moves_ignore_round_off_in_a_joint(puma):
+    # a waypoint computed from another (q + 0.1 - 0.1) moves q4 by 1e-16: no "move must be 0" error
+    p = Program(puma.name, profile="trapezoidal")
+    q = np.array([0.1, 0.2, 0.3, 0.7, 0.1, 0.2])
+    p.record(q)
+    p.record(q + [0.5, 0, 0, 0.1, 0, 0] - [0, 0, 0, 0.1, 0, 0])
+    m = p.motion(puma)
+    assert m.q[-1][0] == pytest.approx(0.6) and np.allclose(m.q[:, 3], 0.7, atol=1e-15)
+
+
+def test_fastest_runs_mix_with_cp_moves_and_save(puma, tmp_path):
+    q0 = np.array([0.0, 0.6, -0.4, 0.0, 0.7, 0.0])
+    p = Program(puma.name, profile="fastest")
+    p.record(q0)
+    p.record(q0 + [0.3, 0.1, 0.0, 0.0, 0.0, 0.0])
+    p.record(q0 + [0.3, 0.1, 0.0, 0.0, 0.0, 0.0])  # a repeat: dropped from the spline
+    p.record(q0 + [0.5, 0.0, 0.1, 0.0, 0.0, 0.0])
+    p.record(q0 + [0.6, 0.0, 0.1, 0.0, 0.0, 0.0], motion="line")
+    p.record(q0, duration=0.5)  # the fastest profile ignores durations
+    m = p.motion(puma)
+    assert [k for _, k in m.segments] == ["ptp-fastest (through)", "line", "ptp-fastest (through)"]
+    assert np.all(np.diff(m.t) > 0) and np.allclose(m.q[-1], q0, atol=1e-9)
+    assert m.duration - m.segments[2][0] > 0.5
+    assert Program.load(p.save(tmp_path / "f.json")).profile == "fastest"
+    with pytest.raises(ValueError, match="profile must be one of"):
+        Program(puma.name, profile="fast")

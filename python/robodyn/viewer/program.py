@@ -238,6 +238,8 @@ class Program:
         kw = {"vmax": self.vmax, "amax": self.amax} if w.duration is None else {"duration": w.duration}
         if np.allclose(w.q, q0):
             return np.array([0.0, 1e-3]), np.vstack([q0, q0])
+        # a joint that moves by round-off only (a taught pose copied through arithmetic) stays
+        w = Waypoint(np.where(np.abs(np.subtract(w.q, q0)) < 1e-9, q0, w.q), w.motion, w.duration, w.name)
         dur = rt.ptp(q0, w.q, profile=self.profile, **kw).duration
         # the same plan, sampled at the program's rate
         tr = rt.ptp(q0, w.q, profile=self.profile, t=self._samples(dur), **kw)

@@ -60,8 +60,9 @@ def _branch_label(b: dict) -> str:
 class _Player:
     """Plays (t, q[, q_ref]) samples on a viewer in a background thread; speed, pause, seek."""
 
-    def __init__(self, viewer, t, q, q_ref=None, speed=1.0, loop=False, on_end=None):
+    def __init__(self, viewer, t, q, q_ref=None, speed=1.0, loop=False, on_end=None, note=""):
         self.viewer, self.t, self.q, self.q_ref = viewer, np.asarray(t, float), np.asarray(q, float), q_ref
+        self.note = note  # said beside the playback's state (e.g. where the program collides)
         self.speed, self.loop, self.on_end = float(speed), loop, on_end
         self.time, self.paused, self.done = 0.0, False, False
         self._stop = threading.Event()
@@ -185,7 +186,6 @@ class Viewer:
         self._last_motion = None
         self.ik_info = ""
         self.program_collision = None
-        self._play_note = ""
         self._setup_scene(grid, frames, meshes)
         self.collision = CollisionDisplay(self.server, robot, obstacles, on_move=lambda _: self._refresh_collision())
         self._setup_gui(frames)
@@ -595,23 +595,30 @@ class Viewer:
         m.collision = self.check_program(m)
         self._program_summary(prog, m)
         note = "" if m.collision is None else f"; the program {_collision_note(m.collision)}"
-        self.animate(m, speed=speed, wait=False, tool_path=True)
-        self._play_note = note
-        self.gui_status.content = "playback: playing" + note
-        if wait:
-            self.wait()
+        self.animate(m, speed=speed, wait=wait, tool_path=True, _note=note)
         return m
 
     def check_program(self, motion):
         """The first time ``motion`` (a teach Motion or Trajectory) brings a pair of the robot's
-        collision objects, or the robot and an obstacle, within 0.1 mm
-        (:func:`robodyn.trajectory.check_collisions`): a CollisionHit (time [s], pair, distance,
-        collided) or None; shown in the Collision panel. None without collision geometry."""
+        collision objects into collision, or the robot and an obstacle
+        (:func:`robodyn.trajectory.check_collisions` with a 0.1 mm margin, resumed after each
+        sample that is only that close): a CollisionHit (time [s], pair, distance, collided) or
+        None; shown in the Collision panel. None without collision geometry."""
         from ..trajectory import check_collisions
 
         hit = None
         if len(self.robot.collision) and (self.robot.collision.pairs or len(self.collision.scene)):
-            hit = check_collisions(motion, self.robot, self.collision.scene, margin=PROGRAM_MARGIN)
+            part = motion
+            for _ in range(_RESUMES):
+                hit = check_collisions(part, self.robot, self.collision.scene, margin=PROGRAM_MARGIN)
+                if hit is None or hit.collided:
+                    break
+                # only within the margin: look again from just after that sample
+                t0 = (0.0 if part is motion else part.t0) + hit.time
+                hit = hit._replace(time=t0)
+                part = _Rest(motion, t0 + 1e-4)
+            if hit is not None and part is not motion and hit.collided:
+                hit = hit._replace(time=part.t0 + hit.time)
         self.program_collision = hit
         self.gui_distance.content = self._collision_text()
         return hit
@@ -647,7 +654,8 @@ class Viewer:
         q_ref = None if q_ref is None else np.asarray(q_ref, float).reshape(q.shape)
         return t, q, q_ref
 
-    def animate(self, obj, *, speed=None, loop: bool = False, wait: bool = False, tool_path: bool = True):
+    def animate(self, obj, *, speed=None, loop: bool = False, wait: bool = False, tool_path: bool = True,
+                _note: str = ""):
         """Play anything with a time axis: a Trajectory, a CartesianPath, a control SimResult (its
         ``q_ref``, when present, is drawn as a ghost) or a teach Motion. ``speed`` multiplies time;
         ``wait=True`` blocks until the end. Controls: Play/pause, Speed, Time in the Playback panel."""
@@ -663,8 +671,8 @@ class Viewer:
         self._last_motion = (t, q, q_ref)
         speed = self.gui_speed.value if speed is None else float(speed)
         self.gui_time.max = round(max(float(t[-1] - t[0]), 0.01), 2)
-        self.gui_status.content = "playback: playing"
-        self.player = _Player(self, t, q, q_ref, speed=speed, loop=loop, on_end=self._on_player_end).start()
+        self.gui_status.content = "playback: playing" + _note
+        self.player = _Player(self, t, q, q_ref, speed=speed, loop=loop, on_end=self._on_player_end, note=_note).start()
         if wait:
             self.wait()
         return self.player
@@ -672,8 +680,7 @@ class Viewer:
     def _on_player_end(self, player):
         if self._tool_path:
             self.show_path(np.array(self._tool_path), name="tool_path_played")
-        self.gui_status.content = ("playback: finished" if player.done else "playback: stopped") + self._play_note
-        self._play_note = ""
+        self.gui_status.content = ("playback: finished" if player.done else "playback: stopped") + player.note
 
     def wait(self, timeout: float | None = None) -> bool:
         """Block until the current animation ends; returns whether it finished."""
@@ -791,6 +798,23 @@ class Viewer:
 
     def __repr__(self):
         return f"Viewer({self.robot.name}, {self.url})"
+
+
+#: how often check_program resumes after a sample that is only within the margin
+_RESUMES = 20
+
+
+class _Rest:
+    """``motion`` from time ``t0`` on, duck-typed for check_collisions (t, duration, evaluate)"""
+
+    def __init__(self, motion, t0):
+        self.motion, self.t0 = motion, float(t0)
+        self.duration = max(float(motion.duration) - self.t0, 0.0)
+        t = np.asarray(motion.t, dtype=float)
+        self.t = np.concatenate([[self.t0], t[t > self.t0]]) - self.t0
+
+    def evaluate(self, t):
+        return self.motion.evaluate(self.t0 + np.asarray(t, dtype=float))
 
 
 def _collision_note(hit) -> str:
