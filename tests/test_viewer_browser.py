@@ -337,3 +337,64 @@ def test_static_export_opens_offline(browser, viewer, tmp_path):
         assert frac > 0.01, f"the exported page draws almost nothing ({frac:.3f})"
     finally:
         browser.call("Network.setBlockedURLs", {"urls": []})
+
+
+def _red(img, box):
+    """Fraction of red pixels in box: links and collision shapes in collision, and obstacles hit"""
+    r0, r1, c0, c1 = box
+    p = img[r0:r1, c0:c1]
+    return float(((p[..., 0] > 150) & (p[..., 0] - p[..., 1] > 90) & (p[..., 0] - p[..., 2] > 90)).mean())
+
+
+def _green(img, box):
+    """Fraction of the collision shapes' green (semi-transparent over the meshes and the white)"""
+    r0, r1, c0, c1 = box
+    p = img[r0:r1, c0:c1]
+    return float(((p[..., 1] - p[..., 0] > 25) & (p[..., 1] - p[..., 2] > 15)).mean())
+
+
+def _wait_green(b, box, path, need, timeout=90.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline and _green(b.screenshot(), box) <= need:
+        time.sleep(0.5)
+    return _settled(b, path, wait=0.2)
+
+
+def test_collision_display(browser):
+    """The Collision panel on example-robot-data's Panda (spheres and cylinders): the shapes
+    drawn, an obstacle on the elbow turns the links it hits red and the closest pair is labelled
+    in mm; dragged away, the red goes."""
+    import sys
+
+    d = next(p / "cmeel.prefix/share/example-robot-data/robots/panda_description" for p in map(Path, sys.path)
+             if (p / "cmeel.prefix/share/example-robot-data").is_dir())
+    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    q = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785])
+    with Viewer(robot, q, port=8732) as v:
+        v.scene.set_axes_visible(False)  # the joint axes are red arrows: keep red for collisions
+        v.show_collision(True)
+        browser.goto(v.url)
+        assert _canvas_ready(browser)
+        box = (int(0.1 * H), int(0.9 * H), int(0.02 * W), int(0.6 * W))
+        img0 = _wait_green(browser, box, SHOTS / "panda_collision_shapes.png", 0.02)
+        green = _green(img0, box)
+        assert green > 0.02, f"the collision shapes are not drawn ({green:.3f} of the pixels green)"
+        red0 = _red(img0, box)  # the tool frame's x axis is red: the baseline
+        assert red0 < 0.005, f"red pixels before anything collides ({red0:.4f})"
+        elbow = robot.fk_all(q)[4][:3, 3]
+        name = v.add_obstacle("sphere", 160, elbow + [0.05, 0.0, 0.0])
+        st = v.collision_state
+        assert st.distance < 0 and st.hits
+        img1 = _settled(browser, SHOTS / "panda_collision_hit.png")
+        red = _red(img1, box) - red0
+        assert red > 0.003, f"links in collision are not red on the page ({red:.4f} of the pixels)"
+        # the Collision panel names the closest pair and the pairs in collision
+        assert _until(lambda: st.label in (browser.eval("document.body.innerText") or ""), 10), \
+            f"the closest pair {st.label!r} is not in the Collision panel"
+        assert "in collision" in browser.eval("document.body.innerText")
+        v.move_obstacle(name, elbow + [0.0, 0.45, 0.3])
+        assert v.collision_state.distance > 0
+        img2 = _settled(browser, SHOTS / "panda_collision_clear.png")
+        assert _red(img2, box) - red0 < 0.2 * red, "the red stays after the obstacle is dragged away"
+        label = v.collision_state.label
+        assert _until(lambda: label in (browser.eval("document.body.innerText") or ""), 10)

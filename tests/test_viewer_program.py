@@ -171,11 +171,12 @@ def test_fastest_profile_stops_where_the_joints_turn_back(puma):
 
 
 def test_ptp_moves_ignore_round_off_in_a_joint(puma):
-    # a waypoint computed from another (q + 0.1 - 0.1) moves q4 by 1e-16: no "move must be 0" error
+    # a waypoint computed from another (q + 0.4 - 0.4) moves q4 by 1e-16: no "move must be 0" error
     p = Program(puma.name, profile="trapezoidal")
     q = np.array([0.1, 0.2, 0.3, 0.7, 0.1, 0.2])
     p.record(q)
-    p.record(q + [0.5, 0, 0, 0.1, 0, 0] - [0, 0, 0, 0.1, 0, 0])
+    p.record(q + [0.5, 0, 0, 0.4, 0, 0] - [0, 0, 0, 0.4, 0, 0])
+    assert p.waypoints[1].q[3] != q[3]
     m = p.motion(puma)
     assert m.q[-1][0] == pytest.approx(0.6) and np.allclose(m.q[:, 3], 0.7, atol=1e-15)
 

@@ -302,7 +302,7 @@ class Viewer:
     def _setup_collision_gui(self):
         gui = self.server.gui
         reach = float(self.robot.reach())
-        with gui.add_folder("Collision", expand_by_default=False):
+        with gui.add_folder("Collision"):
             self.gui_collision = gui.add_checkbox("Collision geometry", False,
                                                   hint="each link's collision shapes (robot.collision)")
             self.gui_collision.on_update(lambda _: self.show_collision(self.gui_collision.value))
