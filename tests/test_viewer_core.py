@@ -248,3 +248,24 @@ def test_workspace_plot_and_demo_leave_the_backend_alone(tmp_path):
         assert matplotlib.get_backend() == "svg"
     finally:
         plt.switch_backend(before)
+
+
+def test_frame_labels_are_drawn_over_the_joint_drums():
+    """mplot3d sorts its collections (drums, links, arrows) by depth and numbers their zorders
+    from the panes up; the frame labels must come after all of them (kinematics_puma560.png had
+    {1}..{3} behind the drums) and sit off the drums, not at the frame origin."""
+    import matplotlib.pyplot as plt
+
+    r = rd.models.puma560()
+    ax = r.plot(r.qn, frames=True)
+    ax.figure.canvas.draw()
+    labels = [t for t in ax.texts if t.get_text().startswith("{") or t.get_text() == "tool"]
+    assert [t.get_text() for t in labels] == ["{0}", "{1}", "{2}", "{3}", "{4,5,6}", "tool"]
+    top = max(c.get_zorder() for c in ax.collections)
+    assert len(ax.collections) > 20 and all(t.get_zorder() > top for t in labels), \
+        (top, [t.get_zorder() for t in labels])
+    s = skeleton(r, r.qn).scale
+    for t, T in zip(labels[:4], r.fk_all(r.qn)[:4]):
+        x, y, z = t._x, t._y, t._z
+        assert np.linalg.norm(np.array([x, y, z]) - T[:3, 3]) > 1.2 * s, "label on the frame origin, inside the drum"
+    plt.close(ax.figure)

@@ -54,9 +54,16 @@ def _frame(ax, T, length, lw=1.2, label=None):
         _frame_label(ax, T, length, label)
 
 
+#: the zorder of frame labels: above every depth-sorted 3D artist (mplot3d numbers those from
+#: the axis panes up, one per collection: a robot's drums, links and arrows stay below 1000)
+LABEL_ZORDER = 1000
+
+
 def _frame_label(ax, T, length, label):
-    ax.text(*(T[:3, 3] + 0.3 * length * (T[:3, 0] + T[:3, 2])), label, fontsize=7, zorder=10,
-            bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.7))
+    # off the origin along x + z, beyond the joint drum (radius 0.32 * length about the axis),
+    # and drawn on top of the drums, never behind them
+    ax.text(*(T[:3, 3] + 0.55 * length * (T[:3, 0] + T[:3, 2])), label, fontsize=7, zorder=LABEL_ZORDER,
+            bbox=dict(boxstyle="round,pad=0.1", fc="white", ec="none", alpha=0.8))
 
 
 def _frame_groups(frames, tol):
