@@ -370,7 +370,9 @@ def test_collision_display(browser):
              if (p / "cmeel.prefix/share/example-robot-data").is_dir())
     robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
     q = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.785])
-    with Viewer(robot, q, port=8732) as v:
+    # links drawn as cylinders (not the URDF's DAE meshes): software WebGL draws them fast, and
+    # the link segments turn red too
+    with Viewer(robot, q, port=8732, meshes=False) as v:
         v.scene.set_axes_visible(False)  # the joint axes are red arrows: keep red for collisions
         v.show_collision(True)
         browser.goto(v.url)
