@@ -216,3 +216,13 @@ def test_viewer_of_a_robot_without_collision_geometry_says_how_to_add_it():
         scene_pt = r.fk([0.0, 0.0])[:3, 3]
         v.add_obstacle("box", 100, scene_pt)
         assert v.collision_state.distance < 0 and v.collision.shapes
+
+
+def test_a_urdf_robots_collision_meshes_are_read_only_when_wanted():
+    r = _panda()
+    with Viewer(r, port=8773) as v:
+        assert "_collision_pending" in r.__dict__, "opening the viewer read the URDF's collision geometry"
+        assert "tick" in v.gui_distance.content
+        v.show_collision(True)
+        assert "_collision_pending" not in r.__dict__ and len(v.collision.shapes) == len(r.collision)
+        assert "closest pair" in v.gui_distance.content

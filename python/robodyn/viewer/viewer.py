@@ -372,7 +372,9 @@ class Viewer:
             self.gui_distance.content = self._collision_text()
 
     def _collision_text(self) -> str:
-        if len(self.robot.collision) == 0:
+        # a URDF's <collision> elements are read on first use: not just to write this line
+        pending = "_collision_pending" in getattr(self.robot, "__dict__", {})
+        if not pending and len(self.robot.collision) == 0:
             return ("no collision geometry: load a URDF with `<collision>` elements or call "
                     "`robot.with_capsules(radius)`")
         st = self.collision.state
