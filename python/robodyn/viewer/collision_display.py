@@ -135,6 +135,12 @@ def _pose(T):
     return quat_from_matrix(np.asarray(T)[:3, :3]), np.asarray(T)[:3, 3]
 
 
+def _paint(handle, color) -> None:
+    """set a node's colour only when it changes (each change is a message to every client)"""
+    if tuple(handle.color) != tuple(color):
+        handle.color = color
+
+
 class CollisionDisplay:
     """Scene nodes of a robot's collision objects and of the obstacles in ``scene`` (a
     :class:`robodyn.collision.Scene` it keeps in step with the gizmos), under ``/collision``."""
@@ -251,9 +257,9 @@ class CollisionDisplay:
                 h.visible = self.visible or hit
                 if h.visible:
                     h.wxyz, h.position = _pose(T)
-                    h.color = HIT_COLOR if hit else SHAPE_COLOR
+                    _paint(h, HIT_COLOR if hit else SHAPE_COLOR)
             for name, (mesh, _) in self.obstacles.items():
-                mesh.color = HIT_COLOR if name in st.colliding else OBSTACLE_COLOR
+                _paint(mesh, HIT_COLOR if name in st.colliding else OBSTACLE_COLOR)
             if st.pair is not None:
                 self.line.points = np.stack([st.point_a, st.point_b])[None].astype(np.float32)
                 self.line.colors = np.array([[HIT_COLOR if st.distance < 0 else LINE_COLOR] * 2], np.uint8)
