@@ -226,3 +226,18 @@ def test_a_urdf_robots_collision_meshes_are_read_only_when_wanted():
         v.show_collision(True)
         assert "_collision_pending" not in r.__dict__ and len(v.collision.shapes) == len(r.collision)
         assert "closest pair" in v.gui_distance.content
+
+
+def test_viewer_shows_a_given_scene_and_moves_it():
+    r = rd.models.planar2r().with_capsules(0.05)
+    scene = rd.collision.Scene()
+    scene.add("post", rd.collision.Box((0.2, 0.2, 0.2)), [2.3, 0.0, 0.0])
+    with Viewer(r, [0.0, 0.0], port=8774, obstacles=scene) as v:
+        assert v.obstacles is scene and set(v.collision.obstacles) == {"post"}
+        v.show_collision(True)
+        assert v.collision_state.pair[1] == "post" and v.collision_state.distance == pytest.approx(0.15)
+        v.move_obstacle("post", [2.0, 0.0, 0.0])  # onto the tool: the last link turns red
+        assert np.allclose(scene.pose("post")[:3, 3], [2.0, 0, 0]) and 1 in v.collision_state.bodies
+        assert tuple(v.scene.links[3].color) == HIT_COLOR and tuple(v.scene.links[0].color) == LINK_COLOR
+        with pytest.raises(rd.UnknownNameError):
+            v.move_obstacle("nope", [0, 0, 0])
