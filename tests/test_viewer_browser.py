@@ -2,7 +2,8 @@
 
 Checks: the page draws the robot (non-background pixels where its base projects), setting q from
 Python and moving a joint slider with the keyboard change the picture, a taught program plays to
-its end, and the static HTML export renders offline (no network: the page is opened from a file
+its end, the collision display turns the links an obstacle hits red (and clears when it moves
+away), and the static HTML export renders offline (no network: the page is opened from a file
 with every network request blocked). Skips with a message where Chromium is not installed.
 """
 
