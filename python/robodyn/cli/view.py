@@ -19,9 +19,15 @@ In the page:
   Readouts   q, the tool position [mm] and roll-pitch-yaw [deg], Yoshikawa's manipulability
              w = sqrt(det(J J^T)) and sigma_min(J), the distance to the nearest singularity
   Teach      record the current pose as a waypoint, go to / update / delete one, choose how the
-             tool reaches it (ptp = joint interpolation, line / arc = continuous path), play the
-             program, save it to a .json file and load it back
+             tool reaches it (ptp = joint interpolation, line / arc = continuous path) and the
+             PTP profile (quintic, trapezoidal, or fastest: TOPP-RA within the joint speed,
+             acceleration and torque limits), play the program (its duration with each profile
+             is shown), save it to a .json file and load it back
   Playback   play/pause, speed and a time slider for whatever is playing
+  Collision  the links' collision shapes on/off (a URDF's <collision> elements), obstacles
+             (sphere or cube, size in mm) added and dragged with a gizmo, the closest pair drawn
+             with its distance [mm], links in collision red; a played program that collides
+             says when (t in s) and which pair
   Display    link frames, joint axes, ground grid, workspace samples, manipulability ellipsoid
 
 examples:
