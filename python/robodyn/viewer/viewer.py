@@ -20,6 +20,7 @@ from .export import _Samples
 from ._geometry import (SLIDER_STEP, config_name, ends_label, joint_units, matrix_from_quat, quat_from_matrix,
                         slider_limits, slider_range, to_step)
 from ._scene import RobotScene
+from .collision_display import OBSTACLE_KINDS, CollisionDisplay
 from .program import MOTIONS, PROFILES, Program
 
 HOST = "127.0.0.1"
@@ -27,6 +28,8 @@ HOST = "127.0.0.1"
 CUSTOM = "-"
 #: sigma_min(J) [m/rad or 1] below which the readouts flag the pose "singular" (the Puma at qz: 1e-17)
 SINGULAR_SIGMA = 1e-3
+#: the margin [m] the taught program is checked with before it plays (trajectory.check_collisions)
+PROGRAM_MARGIN = 1e-4
 # viser draws a slider's number box 3rem wide: "-166.0" needs more
 _NUMBER_BOX_CSS = ".mantine-NumberInput-root { width: 4.25rem !important; }"
 
@@ -57,8 +60,9 @@ def _branch_label(b: dict) -> str:
 class _Player:
     """Plays (t, q[, q_ref]) samples on a viewer in a background thread; speed, pause, seek."""
 
-    def __init__(self, viewer, t, q, q_ref=None, speed=1.0, loop=False, on_end=None):
+    def __init__(self, viewer, t, q, q_ref=None, speed=1.0, loop=False, on_end=None, note=""):
         self.viewer, self.t, self.q, self.q_ref = viewer, np.asarray(t, float), np.asarray(q, float), q_ref
+        self.note = note  # said beside the playback's state (e.g. where the program collides)
         self.speed, self.loop, self.on_end = float(speed), loop, on_end
         self.time, self.paused, self.done = 0.0, False, False
         self._stop = threading.Event()
@@ -121,13 +125,18 @@ class Viewer:
     - ``q``: start configuration (default ``robot.qz``); set ``viewer.q`` to move the robot.
     - ``frames``: show every link frame (a checkbox toggles them); the tool frame is always drawn.
     - ``open_browser``: open the page in the default browser.
+    - ``obstacles``: a :class:`robodyn.collision.Scene` of world obstacles to show (the panel's
+      obstacles are added to it; dragging one moves it in the scene).
 
     The page has joint sliders (degrees for revolute, millimetres for prismatic joints, within
     the limits), a target gizmo that moves the tool through the IK (closed form with its branch
     where the arm has one, else numerical), live readouts (q, tool pose, manipulability,
     smallest singular value), a teach pendant (record / go to / update / delete waypoints, play
-    them back as PTP or CP motion, save/load a :class:`~robodyn.viewer.Program`) and a player
-    for anything :meth:`animate` is given.
+    them back as PTP (quintic, trapezoidal or fastest) or CP motion, save/load a
+    :class:`~robodyn.viewer.Program`), a player for anything :meth:`animate` is given and a
+    Collision panel (the robot's collision shapes on/off, obstacles added and dragged, the
+    closest pair drawn with its distance, links in collision red, a taught program checked for
+    collisions before it plays).
 
     Making a viewer starts its server, so the lines that make one are skipped here; what they
     are given runs:
@@ -146,7 +155,7 @@ class Viewer:
     """
 
     def __init__(self, robot, q=None, *, port: int = 8080, frames: bool = False, grid: bool = True,
-                 meshes: bool = True, open_browser: bool = False, verbose: bool = False):
+                 meshes: bool = True, open_browser: bool = False, verbose: bool = False, obstacles=None):
         from ._requires import require
 
         viser = require("viser")
@@ -176,7 +185,9 @@ class Viewer:
         self._tool_path: list = []
         self._last_motion = None
         self.ik_info = ""
+        self.program_collision = None
         self._setup_scene(grid, frames, meshes)
+        self.collision = CollisionDisplay(self.server, robot, obstacles, on_move=lambda _: self._refresh_collision())
         self._setup_gui(frames)
         self._refresh()
         if open_browser:
@@ -259,6 +270,7 @@ class Viewer:
             self.gui_time = gui.add_slider("Time [s]", min=0.0, max=1.0, step=0.01, initial_value=0.0)
             self.gui_time.on_update(lambda _: self._on_seek())
             self.gui_status = gui.add_markdown("playback: idle")
+        self._setup_collision_gui()
         with gui.add_folder("Display", expand_by_default=False):
             cb = gui.add_checkbox("Link frames", frames)
             cb.on_update(lambda _: self.scene.set_frames_visible(cb.value))
@@ -285,6 +297,96 @@ class Viewer:
             gui.add_button("Save program").on_click(lambda _: self._save_gui())
             gui.add_button("Load program").on_click(lambda _: self._load_gui())
             self.gui_program = gui.add_markdown("no waypoints")
+            self.gui_durations = gui.add_markdown("duration: -")
+
+    def _setup_collision_gui(self):
+        gui = self.server.gui
+        reach = float(self.robot.reach())
+        with gui.add_folder("Collision"):
+            self.gui_collision = gui.add_checkbox("Collision geometry", False,
+                                                  hint="each link's collision shapes (robot.collision)")
+            self.gui_collision.on_update(lambda _: self.show_collision(self.gui_collision.value))
+            self.gui_obstacle_kind = gui.add_dropdown("Obstacle", list(OBSTACLE_KINDS), initial_value="sphere")
+            self.gui_obstacle_size = gui.add_number("Size [mm]", initial_value=round(200 * reach, -1), min=1.0,
+                                                    max=round(4000 * reach), step=1.0,
+                                                    hint="sphere: diameter, box: edge length")
+            gui.add_button("Add obstacle").on_click(
+                lambda _: self.add_obstacle(self.gui_obstacle_kind.value, self.gui_obstacle_size.value))
+            self.gui_obstacles = gui.add_dropdown("Obstacles", ["-"], initial_value="-")
+            gui.add_button("Remove obstacle").on_click(lambda _: self._remove_obstacle_gui())
+            self.gui_distance = gui.add_markdown(self._collision_text())
+
+    def show_collision(self, visible: bool = True) -> None:
+        """Show (or hide) each link's collision shapes, semi-transparent, moving with the links."""
+        self.collision.set_visible(visible)
+        if self.gui_collision.value != bool(visible):
+            self.gui_collision.value = bool(visible)
+        self._refresh_collision()
+
+    def add_obstacle(self, kind: str = "sphere", size_mm: float | None = None, position=None,
+                     name: str | None = None) -> str:
+        """Add an obstacle: a sphere (``size_mm`` its diameter) or a cube (its edge) at ``position``
+        (3,) [m] (default: beside the tool); it gets a drag gizmo and joins :attr:`obstacles`.
+        Returns its name (sphere1, box1, ...)."""
+        size_mm = self.gui_obstacle_size.value if size_mm is None else size_mm
+        if position is None:
+            position = self.robot.fk(self._q)[:3, 3] + [0.0, 0.3 * float(self.robot.reach()), 0.0]
+        name = self.collision.add_obstacle(kind, size_mm, position, name)
+        self._refresh_obstacles(select=name)
+        self._refresh_collision()
+        return name
+
+    def move_obstacle(self, name: str, position) -> None:
+        """Move obstacle ``name`` to ``position`` (3,) [m] (as dragging its gizmo does)."""
+        self.collision.move_obstacle(name, position)
+
+    def remove_obstacle(self, name: str) -> None:
+        self.collision.remove_obstacle(name)
+        self._refresh_obstacles()
+        self._refresh_collision()
+
+    def _remove_obstacle_gui(self):
+        if self.gui_obstacles.value in self.collision.scene.names:
+            self.remove_obstacle(self.gui_obstacles.value)
+
+    def _refresh_obstacles(self, select=None):
+        names = self.collision.scene.names or ["-"]
+        self.gui_obstacles.options = names
+        self.gui_obstacles.value = select if select in names else names[-1]
+
+    @property
+    def obstacles(self):
+        """The :class:`robodyn.collision.Scene` of the obstacles shown."""
+        return self.collision.scene
+
+    @property
+    def collision_state(self):
+        """What the Collision panel shows now (:class:`~robodyn.viewer.collision_display.CollisionState`):
+        the closest pair, its distance [m] and witness points, the objects and links in collision."""
+        return self.collision.state
+
+    def _refresh_collision(self):
+        with self._lock:
+            st = self.collision.update(self._q)
+            self.scene.set_hit(st.bodies)
+            self.gui_distance.content = self._collision_text()
+
+    def _collision_text(self) -> str:
+        # a URDF's <collision> elements are read on first use: not just to write this line
+        pending = "_collision_pending" in getattr(self.robot, "__dict__", {})
+        if not pending and len(self.robot.collision) == 0:
+            return ("no collision geometry: load a URDF with `<collision>` elements or call "
+                    "`robot.with_capsules(radius)`")
+        st = self.collision.state
+        if st.pair is None:
+            return "closest pair: - (tick *Collision geometry* or add an obstacle)"
+        text = f"**closest pair** {st.label}"
+        if st.hits:
+            text += "  \n**in collision**: " + ", ".join(f"{a} - {b}" for a, b in st.hits)
+        if self.program_collision is not None:
+            h = self.program_collision
+            text += f"  \n**program** {_collision_note(h)}"
+        return text
 
     def _show_grid(self, visible):
         self.grid.visible = visible
@@ -298,6 +400,8 @@ class Viewer:
         with self._lock:
             self._q = q.copy()
             self.scene.update(q)
+            if self.collision.active or self.collision.state.bodies:
+                self._refresh_collision()
             if source != "slider":
                 self._syncing = True
                 try:
@@ -490,8 +594,45 @@ class Viewer:
         if profile is not None:
             prog.profile = profile
         m = prog.motion(self.robot)
-        self.animate(m, speed=speed, wait=wait, tool_path=True)
+        m.collision = self.check_program(m)
+        self._program_summary(prog, m)
+        note = "" if m.collision is None else f"; the program {_collision_note(m.collision)}"
+        self.animate(m, speed=speed, wait=wait, tool_path=True, _note=note)
         return m
+
+    def check_program(self, motion):
+        """The first time ``motion`` (a teach Motion or Trajectory) brings a pair of the robot's
+        collision objects into collision, or the robot and an obstacle
+        (:func:`robodyn.trajectory.check_collisions` with a 0.1 mm margin, resumed after each
+        sample that is only that close): a CollisionHit (time [s], pair, distance, collided) or
+        None; shown in the Collision panel. None without collision geometry."""
+        from ..trajectory import check_collisions
+
+        hit = None
+        if len(self.robot.collision) and (self.robot.collision.pairs or len(self.collision.scene)):
+            part = motion
+            for _ in range(_RESUMES):
+                hit = check_collisions(part, self.robot, self.collision.scene, margin=PROGRAM_MARGIN)
+                if hit is None or hit.collided:
+                    break
+                # only within the margin: look again from just after that sample
+                t0 = (0.0 if part is motion else part.t0) + hit.time
+                hit = hit._replace(time=t0)
+                part = _Rest(motion, t0 + 1e-4)
+            if hit is not None and part is not motion and hit.collided:
+                hit = hit._replace(time=part.t0 + hit.time)
+        self.program_collision = hit
+        self.gui_distance.content = self._collision_text()
+        return hit
+
+    def _program_summary(self, prog, m):
+        """the program's duration with each PTP profile beside the one played"""
+        try:
+            d = prog.durations(self.robot)
+        except ValueError:
+            d = {prog.profile: m.duration}
+        self.gui_durations.content = "duration: " + " · ".join(
+            f"{'**' if p == prog.profile else ''}{p} {v:.2f} s{'**' if p == prog.profile else ''}" for p, v in d.items())
 
     # --- animation ------------------------------------------------------------------------------
     def _samples_of(self, obj):
@@ -515,7 +656,8 @@ class Viewer:
         q_ref = None if q_ref is None else np.asarray(q_ref, float).reshape(q.shape)
         return t, q, q_ref
 
-    def animate(self, obj, *, speed=None, loop: bool = False, wait: bool = False, tool_path: bool = True):
+    def animate(self, obj, *, speed=None, loop: bool = False, wait: bool = False, tool_path: bool = True,
+                _note: str = ""):
         """Play anything with a time axis: a Trajectory, a CartesianPath, a control SimResult (its
         ``q_ref``, when present, is drawn as a ghost) or a teach Motion. ``speed`` multiplies time;
         ``wait=True`` blocks until the end. Controls: Play/pause, Speed, Time in the Playback panel."""
@@ -531,8 +673,8 @@ class Viewer:
         self._last_motion = (t, q, q_ref)
         speed = self.gui_speed.value if speed is None else float(speed)
         self.gui_time.max = round(max(float(t[-1] - t[0]), 0.01), 2)
-        self.gui_status.content = "playback: playing"
-        self.player = _Player(self, t, q, q_ref, speed=speed, loop=loop, on_end=self._on_player_end).start()
+        self.gui_status.content = "playback: playing" + _note
+        self.player = _Player(self, t, q, q_ref, speed=speed, loop=loop, on_end=self._on_player_end, note=_note).start()
         if wait:
             self.wait()
         return self.player
@@ -540,7 +682,7 @@ class Viewer:
     def _on_player_end(self, player):
         if self._tool_path:
             self.show_path(np.array(self._tool_path), name="tool_path_played")
-        self.gui_status.content = "playback: finished" if player.done else "playback: stopped"
+        self.gui_status.content = ("playback: finished" if player.done else "playback: stopped") + player.note
 
     def wait(self, timeout: float | None = None) -> bool:
         """Block until the current animation ends; returns whether it finished."""
@@ -646,6 +788,7 @@ class Viewer:
     def close(self) -> None:
         """Stop any animation and the server."""
         self.stop()
+        self.collision.on_move = None
         with _quiet(not self._verbose):
             self.server.stop()
 
@@ -657,6 +800,29 @@ class Viewer:
 
     def __repr__(self):
         return f"Viewer({self.robot.name}, {self.url})"
+
+
+#: how often check_program resumes after a sample that is only within the margin
+_RESUMES = 20
+
+
+class _Rest:
+    """``motion`` from time ``t0`` on, duck-typed for check_collisions (t, duration, evaluate)"""
+
+    def __init__(self, motion, t0):
+        self.motion, self.t0 = motion, float(t0)
+        self.duration = max(float(motion.duration) - self.t0, 0.0)
+        t = np.asarray(motion.t, dtype=float)
+        self.t = np.concatenate([[self.t0], t[t > self.t0]]) - self.t0
+
+    def evaluate(self, t):
+        return self.motion.evaluate(self.t0 + np.asarray(t, dtype=float))
+
+
+def _collision_note(hit) -> str:
+    """'collides at t = 1.23 s: a - b (-4.1 mm)' or 'comes within ... mm' of a CollisionHit"""
+    how = "collides" if hit.collided else f"comes within {PROGRAM_MARGIN * 1000:g} mm"
+    return f"{how} at t = {hit.time:.2f} s: {hit.pair[0]} - {hit.pair[1]} ({hit.distance * 1000:.1f} mm)"
 
 
 def _quiet(on: bool):
