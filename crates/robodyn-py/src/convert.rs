@@ -5,7 +5,8 @@
 //!   `as_array` + `array_data` (anything numpy converts), `joint_rows` / `fixed_rows` (one row
 //!   `(len,)` or a batch `(N, len)`, shape and finiteness checked), `opt_vec`, `vec3_arg`,
 //!   `se3_arg`, `read_poses`, `read_pose`;
-//! - outputs: `new_raw` (a fresh uninitialised array), `output` (a fresh array or the caller's
+//! - outputs: `new_raw` (a fresh uninitialised array), `reused_raw` (the same, or a kept array
+//!   the caller has dropped: the single-call fast paths), `output` (a fresh array or the caller's
 //!   `out=`), `write_row_major`;
 //! - batches: `par_rows` (rows in parallel with the GIL released, pooled `Data` per worker, the
 //!   error of the lowest failing row), `run` (one row here, a batch in parallel);
@@ -500,6 +501,69 @@ pub(crate) fn new_raw<'py>(py: Python<'py>, dims: &[usize]) -> PyResult<(Bound<'
         let data = (*(ptr as *const npyffi::PyArrayObject)).data as *mut f64;
         Ok((obj, std::slice::from_raw_parts_mut(data, len)))
     }
+}
+
+/// output arrays of the single-call fast paths kept per thread for reuse (raw strong
+/// references, never released: a few small arrays per thread, left to the process's end)
+const KEEP: usize = 8;
+
+thread_local! {
+    static KEPT: std::cell::RefCell<([*mut pyo3::ffi::PyObject; KEEP], usize)> = const { std::cell::RefCell::new(([std::ptr::null_mut(); KEEP], 0)) };
+}
+
+/// whether the kept array `p` is no one else's (only the cache holds it, no weak reference, no
+/// view of it) and still the fresh C-ordered, writeable float64 array of shape `dims` it was made
+#[inline(always)]
+unsafe fn free_for(py: Python<'_>, p: *mut pyo3::ffi::PyObject, dims: &[usize]) -> bool {
+    if p.is_null() || pyo3::ffi::Py_REFCNT(p) != 1 || pyo3::ffi::Py_TYPE(p) != array_type(py) {
+        return false;
+    }
+    let a = p as *const npyffi::PyArrayObject;
+    const NEED: std::os::raw::c_int = npyffi::NPY_ARRAY_C_CONTIGUOUS | npyffi::NPY_ARRAY_ALIGNED | npyffi::NPY_ARRAY_WRITEABLE | npyffi::NPY_ARRAY_OWNDATA;
+    if (*a).nd as usize != dims.len() || (*a).flags & NEED != NEED || (*a).descr != f64_descr(py) || !(*a).weakreflist.is_null() || !(*a).base.is_null() {
+        return false;
+    }
+    dims.iter().enumerate().all(|(k, &x)| *(*a).dimensions.add(k) == x as npyffi::npy_intp)
+}
+
+/// a C-ordered float64 array of shape `dims` and its data (uninitialised) for a single-call
+/// answer: one of this thread's kept arrays that the caller has dropped since (the common loop
+/// `for q in qs: tau = robot.inverse_dynamics(q, ...)`), else a new one, kept in turn. Saves
+/// numpy's allocation and deallocation (about a fifth of a call's fixed cost: numpy looks its
+/// memory handler up in a context variable and checks the capsule's name on every allocation and
+/// free). Nothing a caller can still reach is ever reused: an array is taken only when the cache
+/// holds its only reference, no weak reference and no view exist, and its shape, dtype and flags
+/// are as made. The GIL is held throughout (no other thread runs Python code meanwhile).
+#[inline(always)]
+pub(crate) fn reused_raw<'py>(py: Python<'py>, dims: &[usize]) -> PyResult<(Bound<'py, PyAny>, &'py mut [f64])> {
+    let len: usize = dims.iter().product();
+    let hit = KEPT.try_with(|k| {
+        let k = k.try_borrow().ok()?;
+        k.0.iter().copied().find(|&p| unsafe { free_for(py, p, dims) })
+    });
+    if let Ok(Some(p)) = hit {
+        unsafe {
+            pyo3::ffi::Py_INCREF(p);
+            let data = (*(p as *const npyffi::PyArrayObject)).data as *mut f64;
+            return Ok((Bound::from_owned_ptr(py, p), std::slice::from_raw_parts_mut(data, len)));
+        }
+    }
+    let (obj, data) = new_raw(py, dims)?;
+    let _ = KEPT.try_with(|k| {
+        if let Ok(mut k) = k.try_borrow_mut() {
+            // an empty slot or one the caller has dropped, else the oldest (the caller keeps it)
+            let i = k.0.iter().position(|&p| p.is_null() || unsafe { pyo3::ffi::Py_REFCNT(p) } == 1).unwrap_or(k.1);
+            k.1 = (i + 1) % KEEP;
+            let old = std::mem::replace(&mut k.0[i], obj.as_ptr());
+            unsafe {
+                pyo3::ffi::Py_INCREF(obj.as_ptr());
+                if !old.is_null() {
+                    pyo3::ffi::Py_DECREF(old);
+                }
+            }
+        }
+    });
+    Ok((obj, data))
 }
 
 /// `rows` (if batched) followed by `shape`

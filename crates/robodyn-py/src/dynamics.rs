@@ -5,7 +5,7 @@
 //! One configuration (n,) takes a fast path (the arrays are read in place, the answer is written
 //! into a fresh uninitialised array); a batch (N, n) runs in parallel with the GIL released.
 //! Arguments, outputs and batches go through `convert.rs`.
-use crate::convert::{self, as_array, chunk_rows, fast_q, fast_vec, new_raw, output, run, same_rows, Rows};
+use crate::convert::{self, as_array, chunk_rows, fast_q, fast_vec, output, reused_raw, run, same_rows, Rows};
 use crate::errors::err;
 use crate::{ModelRef, PyModel};
 use pyo3::prelude::*;
@@ -147,7 +147,7 @@ impl PyModel {
             if f_tool.is_none() && out.is_none() {
                 let (model, data) = lease.split();
                 if let (Some(a), Some(b), Some(c)) = (fast_q(q, model, self.enforce()), fast_vec(qd, n), fast_vec(qdd, n)) {
-                    let (arr, o) = new_raw(py, &[n])?;
+                    let (arr, o) = reused_raw(py, &[n])?;
                     inverse_dynamics(model, data, a, b, c, &opts, None, o);
                     return Ok(arr);
                 }
@@ -207,7 +207,7 @@ impl PyModel {
             if f_tool.is_none() && out.is_none() {
                 let (model, data) = lease.split();
                 if let (Some(a), Some(b), Some(c)) = (fast_q(q, model, self.enforce()), fast_vec(qd, n), fast_vec(tau, n)) {
-                    let (arr, o) = new_raw(py, &[n])?;
+                    let (arr, o) = reused_raw(py, &[n])?;
                     forward_dynamics(model, data, a, b, c, &opts, None, o).map_err(err)?;
                     return Ok(arr);
                 }
@@ -237,7 +237,7 @@ impl PyModel {
             if out.is_none() {
                 let (model, data) = lease.split();
                 if let Some(a) = fast_q(q, model, self.enforce()) {
-                    let (arr, o) = new_raw(py, &[n, n])?;
+                    let (arr, o) = reused_raw(py, &[n, n])?;
                     robodyn::dynamics::crba::mass_matrix_row_major(model, data, a, armature, o);
                     return Ok(arr);
                 }
@@ -290,7 +290,7 @@ impl PyModel {
             if out.is_none() {
                 let (model, data) = lease.split();
                 if let Some(a) = fast_q(q, model, self.enforce()) {
-                    let (arr, o) = new_raw(py, &[n])?;
+                    let (arr, o) = reused_raw(py, &[n])?;
                     gravity_torques(model, data, a, &g, o);
                     return Ok(arr);
                 }

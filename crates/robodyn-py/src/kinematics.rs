@@ -1,6 +1,6 @@
 //! Kinematics methods of `Model`: fk, fk_all, jacobian, jacobian_analytic, jacobian_dot_qd,
 //! joint_axes_world. Arguments, outputs and batches go through `convert.rs`.
-use crate::convert::{self, as_array, fast_q, new_raw, run, same_rows};
+use crate::convert::{self, as_array, fast_q, reused_raw, run, same_rows};
 use crate::errors::{err, guarded};
 use crate::{ModelRef, PyModel};
 use pyo3::prelude::*;
@@ -28,7 +28,7 @@ impl PyModel {
             if out.is_none() {
                 let (model, data) = lease.split();
                 if let Some(qs) = fast_q(q, model, self.enforce()) {
-                    let (arr, o) = new_raw(py, &[4, 4])?;
+                    let (arr, o) = reused_raw(py, &[4, 4])?;
                     tool_pose(model, data, qs).write_row_major(o);
                     return Ok(arr);
                 }
@@ -100,7 +100,7 @@ impl PyModel {
             if out.is_none() {
                 let (model, data) = lease.split();
                 if let Some(qs) = fast_q(q, model, self.enforce()) {
-                    let (arr, o) = new_raw(py, &[6, n])?;
+                    let (arr, o) = reused_raw(py, &[6, n])?;
                     jacobian_row_major(model, data, qs, frame, o);
                     return Ok(arr);
                 }

@@ -171,7 +171,7 @@ impl PyModel {
             let mut lease = self.lease()?;
             let (model, _data) = lease.split();
             let a = convert::fast_q(q, model, self.enforce()).ok_or_else(|| pyo3::exceptions::PyValueError::new_err("_noop_q: q must be a finite float64 (n,) array"))?;
-            let (arr, o) = convert::new_raw(py, &[a.len()])?;
+            let (arr, o) = convert::reused_raw(py, &[a.len()])?;
             o.copy_from_slice(a);
             Ok(arr)
         })
@@ -186,7 +186,7 @@ impl PyModel {
             let n = model.nv();
             match (convert::fast_q(q, model, self.enforce()), convert::fast_vec(qd, n), convert::fast_vec(qdd, n)) {
                 (Some(_), Some(_), Some(c)) => {
-                    let (arr, o) = convert::new_raw(py, &[n])?;
+                    let (arr, o) = convert::reused_raw(py, &[n])?;
                     o.copy_from_slice(c);
                     Ok(arr)
                 }
