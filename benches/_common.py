@@ -15,13 +15,29 @@ def per_call(fn, number=None, repeat=5) -> float:
     return min(timeit.repeat(fn, number=number, repeat=repeat)) / number
 
 
-def once(fn, repeat=3) -> float:
+def once(fn, repeat=3, timer=time.perf_counter) -> float:
+    """Best-of-`repeat` time of one run of fn() [s] (wall clock unless `timer` says otherwise)."""
     best = np.inf
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = timer()
         fn()
-        best = min(best, time.perf_counter() - t0)
+        best = min(best, timer() - t0)
     return best
+
+
+def cpu_once(fn, repeat=3) -> float:
+    """Best-of-`repeat` process CPU time of one run of fn(), summed over all threads [s]: the work
+    per core, whatever share of the cores other jobs on a shared machine take."""
+    return once(fn, repeat=repeat, timer=time.process_time)
+
+
+def cpu_per_call(fn, repeat=3, budget=0.05) -> float:
+    """Best-of-`repeat` process CPU time of one call of fn() [s], each repeat about `budget`
+    seconds of calls: what the call costs on a core, not counting the time other jobs on a shared
+    machine take the core away."""
+    t = timeit.Timer(fn, timer=time.process_time)
+    number = max(10, int(budget / max(t.timeit(10) / 10, 1e-9)))
+    return min(t.repeat(number=number, repeat=repeat)) / number
 
 
 def pinocchio_model(robot):

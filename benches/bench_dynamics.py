@@ -15,26 +15,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
 import numpy as np
 
 import robodyn as rd
-from _common import once, per_call, pinocchio_model, rtb_model, table
+from _common import cpu_once, once, per_call, pinocchio_model, rtb_model, table
 from _common import header  # noqa: E402  (CPU, SIMD level, load: every benchmark's first line)
 
 TARGETS_US = {"rnea": 0.30, "crba": 0.25, "aba": 0.60}
-
-
-def _cpu_once(fn, repeat=3) -> float:
-    """Best-of-`repeat` CPU time of fn() summed over all threads of the process [s] (the work
-    per core, independent of how busy the other cores are)."""
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t0)
-    return best
 
 
 def _fmt(t):
@@ -128,7 +116,7 @@ def main():
                          _ratio(ours[key], rtb_t[key]), f"{target:.2f} us" if target else "-"))
         # batched robodyn: all cores, and per core
         b_id = once(lambda: robot.inverse_dynamics(Q, QD, QDD)) / nbatch
-        b_id_cpu = _cpu_once(lambda: robot.inverse_dynamics(Q, QD, QDD)) / nbatch
+        b_id_cpu = cpu_once(lambda: robot.inverse_dynamics(Q, QD, QDD)) / nbatch
         b_m = once(lambda: robot.mass_matrix(Q)) / nbatch
         b_fd = once(lambda: robot.forward_dynamics(Q, QD, QDD)) / nbatch
         brows.append((name, "rnea", f"{b_id * 1e9:.0f} ns", f"{b_id * cores * 1e9:.0f} ns", f"{b_id_cpu * 1e9:.0f} ns", "-" if pin_b is None else f"{pin_b * 1e9:.0f} ns",

@@ -32,7 +32,6 @@ import os
 import subprocess
 import sys
 import time
-import timeit
 from pathlib import Path
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # see bench_urdf.py: idle BLAS threads spin
@@ -41,27 +40,15 @@ import numpy as np  # noqa: E402
 
 import robodyn as rd  # noqa: E402
 from robodyn import _core  # noqa: E402
-from _common import cpu_model, header, once, pinocchio_model  # noqa: E402
+from _common import cpu_model, cpu_once, cpu_per_call as _cpu_per_call, header, once, pinocchio_model  # noqa: E402
 from bench_urdf import tool_frame  # noqa: E402  (Pinocchio's frame at robodyn's tool pose)
 
 LEVELS = ("scalar", "avx2", "avx512")
 
 
 def cpu_per_call(fn, repeat=3) -> float:
-    """Best-of-`repeat` process CPU time of one call of fn() [s]."""
-    t = timeit.Timer(fn, timer=time.process_time)
-    number = max(10, int(0.03 / max(t.timeit(10) / 10, 1e-9)))
-    return min(t.repeat(number=number, repeat=repeat)) / number
-
-
-def cpu_once(fn, repeat=5) -> float:
-    """Best-of-`repeat` process CPU time of one call of fn() over all threads [s]."""
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t0)
-    return best
+    """`_common.cpu_per_call` with 30 ms per repeat (many rows, every level)"""
+    return _cpu_per_call(fn, repeat=repeat, budget=0.03)
 
 
 def kernel_cpu(r, key, q, qd, third, reps=5000) -> float:
@@ -176,7 +163,7 @@ def batch_rows(out, nbatch):
             fill = once(fill_run, repeat=5) / nbatch
             out.append({"group": "batch", "robot": name, "row": key + " (wall)", "ours": t, "peer": fill, "peer_name": "numpy fill"})
             # process CPU time over all threads: the work, whatever share of the cores this job gets
-            t, fill = cpu_once(run) / nbatch, cpu_once(fill_run) / nbatch
+            t, fill = cpu_once(run, repeat=5) / nbatch, cpu_once(fill_run, repeat=5) / nbatch
             out.append({"group": "batch", "robot": name, "row": key + " (CPU, all threads)", "ours": t, "peer": fill, "peer_name": "numpy fill"})
 
 

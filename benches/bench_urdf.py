@@ -24,8 +24,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
-import timeit
 from pathlib import Path
 
 # one BLAS thread: OpenBLAS's idle threads spin after each numpy call, and process CPU time (what
@@ -37,7 +35,7 @@ import numpy as np  # noqa: E402
 
 import robodyn as rd  # noqa: E402
 from robodyn import _core  # noqa: E402
-from _common import once, table  # noqa: E402
+from _common import cpu_once, cpu_per_call, once, table  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from test_urdf_fast import ERD, rpy_chain_urdf  # noqa: E402
@@ -45,24 +43,6 @@ from _common import header  # noqa: E402  (CPU, SIMD level, load: every benchmar
 
 TARGETS = {"rnea": 0.35, "crba": 0.35, "aba": 0.35, "jacobian": 0.5}
 BATCH_TARGETS_NS = {"fk": 20.0, "rnea": 70.0}
-
-
-def _cpu_once(fn, repeat=3) -> float:
-    """Best-of-`repeat` process CPU time of fn() over all threads [s]: the work summed over cores."""
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.process_time()
-        fn()
-        best = min(best, time.process_time() - t0)
-    return best
-
-
-def cpu_per_call(fn, repeat=3) -> float:
-    """Best-of-`repeat` process CPU time of one call of fn() [s]: what the call costs on a core,
-    not counting the time other jobs on a shared machine take the core away"""
-    t = timeit.Timer(fn, timer=time.process_time)
-    number = max(10, int(0.05 / max(t.timeit(10) / 10, 1e-9)))
-    return min(t.repeat(number=number, repeat=repeat)) / number
 
 
 def robots():
@@ -160,8 +140,8 @@ def main():
             ("fk", lambda r: r.fk(Q), lambda a, b, c: pin.framesForwardKinematics(pm, pd, a)),
             ("rnea", lambda r: r.inverse_dynamics(Q, QD, QDD), lambda a, b, c: pin.rnea(pm, pd, a, b, c)),
         ):
-            c_fast = _cpu_once(lambda: run(fast), repeat=5) / nbatch
-            c_frames = _cpu_once(lambda: run(frames), repeat=5) / nbatch
+            c_fast = cpu_once(lambda: run(fast), repeat=5) / nbatch
+            c_frames = cpu_once(lambda: run(frames), repeat=5) / nbatch
             w_fast = once(lambda: run(fast)) / nbatch
             pin_b = once(lambda: [pin_one(a, b, c) for a, b, c in zip(Q[:nloop], QD[:nloop], QDD[:nloop])]) / nloop
             target = BATCH_TARGETS_NS[key]

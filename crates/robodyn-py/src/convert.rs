@@ -628,6 +628,21 @@ pub(crate) fn answer<'py>(call: &str, f: impl FnOnce() -> PyResult<Bound<'py, Py
     Ok(a)
 }
 
+/// whether every value is finite: v * 0 is 0 for a finite v and NaN for an infinity or a NaN,
+/// summed in four independent lanes (vector adds, no branch per value)
+#[inline(always)]
+fn all_finite(data: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let mut chunks = data.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            acc[k] += c[k] * 0.0;
+        }
+    }
+    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
+    (acc[0] + acc[1] + acc[2] + acc[3] + rest) == 0.0
+}
+
 /// the `answer` check on one result object
 #[inline(always)]
 fn check_answer(call: &str, a: &Bound<'_, PyAny>) -> PyResult<()> {
@@ -642,7 +657,7 @@ fn check_answer(call: &str, a: &Bound<'_, PyAny>) -> PyResult<()> {
             let len: usize = (0..(*arr).nd as usize).map(|k| *(*arr).dimensions.add(k) as usize).product();
             // the answers are C-ordered: new arrays, or an `out=` checked to be one
             let data = std::slice::from_raw_parts_mut((*arr).data as *mut f64, len);
-            if data.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            if all_finite(data) {
                 return Ok(());
             }
             let e = overflow(call, data);

@@ -2,7 +2,7 @@
 //!
 //! One state (n,) answers (n, p); a batch (N, n) answers (N, n, p), computed in parallel (rayon)
 //! with the GIL released, one `RegressorWork` per worker.
-use crate::convert::{chunk_rows, fast_vec as fast_vector, joint_rows as read_joint_input, new_raw, output, Rows as JointInput};
+use crate::convert::{chunk_rows, fast_vec as fast_vector, joint_rows as read_joint_input, output, Rows as JointInput};
 use crate::{array_data, as_array, err, PyModel};
 use numpy::{PyArrayDyn, PyArrayMethods};
 use pyo3::prelude::*;
@@ -170,7 +170,7 @@ impl PyModel {
             // one state given as float64 vectors: read in place, no conversion
             if columns.is_none() && out.is_none() {
                 if let (Some(a), Some(b), Some(c)) = (fast_vector(q, n), fast_vector(qd, n), fast_vector(qdd, n)) {
-                    let (out, o) = new_raw(py, &[n, p])?;
+                    let (out, o) = crate::convert::reused_raw(py, &[n, p])?;
                     WORK.with(|cell| {
                         let mut slot = cell.borrow_mut();
                         if slot.as_ref().is_none_or(|w| w.len() != n) {

@@ -198,7 +198,9 @@ impl PyModel {
     /// the kernel alone of a single-configuration method (hidden; benches/bench_levels.py): the
     /// best of 5 rounds of `reps` back-to-back core calls on this thread's Data, in ns per call,
     /// with the default options of the Python method. `method`: "fk", "jacobian",
-    /// "inverse_dynamics", "mass_matrix" or "forward_dynamics"; q, qd, qdd: (n,) float64
+    /// "inverse_dynamics", "mass_matrix" or "forward_dynamics"; also "rnea_derivatives" and
+    /// "regressor" (rigid bodies: friction off, as benches/bench_levels.py calls them); q, qd,
+    /// qdd: (n,) float64
     #[pyo3(signature = (method, q, qd, qdd, reps=20000))]
     fn _kernel_ns(&self, method: &str, q: Vec<f64>, qd: Vec<f64>, qdd: Vec<f64>, reps: usize) -> PyResult<f64> {
         use robodyn::dynamics::options::DynOptions;
@@ -210,7 +212,12 @@ impl PyModel {
             }
             let mut data = model.data();
             let opts = DynOptions::new(&model);
-            let mut out = vec![0.0; 6 * n + n * n + 16];
+            let rigid = robodyn::identification::RegressorOptions::rigid(&model);
+            let mut reg_work = robodyn::identification::RegressorWork::new(&model);
+            let mut deriv_work = robodyn::dynamics::derivatives::DerivWork::new(&model);
+            let deriv_opts = DynOptions { friction: false, ..DynOptions::new(&model) };
+            let p = robodyn::identification::param_count(n, &rigid);
+            let mut out = vec![0.0; (6 * n + n * n + 16).max(2 * n * n).max(n * p)];
             let mut call = |o: &mut [f64]| -> PyResult<()> {
                 match method {
                     "fk" => robodyn::kinematics::fk::tool_pose(&model, &mut data, &q).write_row_major(&mut o[..16]),
@@ -218,6 +225,11 @@ impl PyModel {
                     "inverse_dynamics" => robodyn::dynamics::rnea::inverse_dynamics(&model, &mut data, &q, &qd, &qdd, &opts, None, &mut o[..n]),
                     "mass_matrix" => robodyn::dynamics::crba::mass_matrix_row_major(&model, &mut data, &q, true, &mut o[..n * n]),
                     "forward_dynamics" => robodyn::dynamics::aba::forward_dynamics(&model, &mut data, &q, &qd, &qdd, &opts, None, &mut o[..n]).map_err(errors::err)?,
+                    "rnea_derivatives" => {
+                        let (a, b) = o[..2 * n * n].split_at_mut(n * n);
+                        robodyn::dynamics::derivatives::rnea_derivatives(&model, &mut data, &mut deriv_work, &q, &qd, &qdd, &deriv_opts, a, b, None)
+                    }
+                    "regressor" => robodyn::identification::regressor(&model, &mut reg_work, &q, &qd, &qdd, &rigid, &mut o[..n * p]).map_err(errors::err)?,
                     _ => return Err(pyo3::exceptions::PyValueError::new_err(format!("_kernel_ns: unknown method {method:?}"))),
                 }
                 Ok(())

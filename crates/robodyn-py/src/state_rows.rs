@@ -132,43 +132,12 @@ pub(crate) fn tuple<'py>(py: Python<'py>, v: Vec<Bound<'py, PyAny>>) -> PyResult
     Ok(pyo3::types::PyTuple::new(py, v)?.into_any())
 }
 
-/// a new uninitialised C-ordered float64 array of `shape` (1 to 3 dimensions) and its data
-fn new_out<'py>(py: Python<'py>, shape: &[usize]) -> (Bound<'py, PyAny>, &'py mut [f64]) {
-    let len: usize = shape.iter().product();
-    // SAFETY: the arrays are fresh, C-ordered and filled by the caller before Python sees them
-    unsafe {
-        let (obj, ptr) = match *shape {
-            [a] => {
-                let x = numpy::PyArray1::<f64>::new(py, [a], false);
-                let p = x.data();
-                (x.into_any(), p)
-            }
-            [a, b] => {
-                let x = numpy::PyArray2::<f64>::new(py, [a, b], false);
-                let p = x.data();
-                (x.into_any(), p)
-            }
-            [a, b, c] => {
-                let x = numpy::PyArray3::<f64>::new(py, [a, b, c], false);
-                let p = x.data();
-                (x.into_any(), p)
-            }
-            _ => {
-                let x = numpy::PyArrayDyn::<f64>::new(py, shape.to_vec(), false);
-                let p = x.data();
-                (x.into_any(), p)
-            }
-        };
-        (obj, std::slice::from_raw_parts_mut(ptr, len))
-    }
-}
-
 /// one state whose arguments are float64 vectors read in place: no batch machinery
 fn single<'py, const I: usize, const O: usize>(py: Python<'py>, model: &Model, data: &mut Data, ins: [&[f64]; I], shapes: [&[usize]; O], f: &RowFn<'_>) -> PyResult<Vec<Bound<'py, PyAny>>> {
     let mut objs: [Option<Bound<'py, PyAny>>; O] = std::array::from_fn(|_| None);
     let mut outs: [&mut [f64]; O] = std::array::from_fn(|_| <&mut [f64]>::default());
     for k in 0..O {
-        let (o, d) = new_out(py, shapes[k]);
+        let (o, d) = crate::convert::reused_raw(py, shapes[k])?;
         objs[k] = Some(o);
         outs[k] = d;
     }
@@ -180,10 +149,10 @@ impl PyModel {
     /// one state or a batch: the fast path when every argument is a float64 vector of n values
     pub(crate) fn state_run<'py, const I: usize, const O: usize>(&self, py: Python<'py>, args: [(&Bound<'py, PyAny>, &str); I], shapes: [&[usize]; O], f: &RowFn<'_>) -> PyResult<Vec<Bound<'py, PyAny>>> {
         if !self.enforce() {
-            let model_ref = self.model()?;
-        let model: &Model = &model_ref;
-        let mut data_guard = model_ref.data();
-        let data: &mut Data = &mut data_guard;
+            // this thread's pooled Data without the model's lock (`PyModel::lease`)
+            let mut lease = self.lease()?;
+            let (model_ref, data) = lease.split();
+            let model: &Model = model_ref;
             let n = model.nv();
             let fast: [Option<&[f64]>; I] = std::array::from_fn(|k| fast_vector(args[k].0, n));
             if fast.iter().all(|x| x.is_some()) {

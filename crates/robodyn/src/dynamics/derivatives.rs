@@ -18,7 +18,7 @@
 use crate::dynamics::rnea::bias_torques;
 use crate::dynamics::minv::mass_matrix_inverse;
 use crate::error::Result;
-use crate::kinematics::fk::forward_kinematics;
+use crate::kinematics::fk::body_poses;
 use crate::math::{skew, Mat3, Vec3};
 use crate::model::data::Data;
 use crate::model::{JointType, Model};
@@ -123,7 +123,8 @@ impl DerivWork {
 #[inline(always)]
 /// forward pass: world columns, velocities, accelerations and the corrections dV/dq, dA/dq, dA/dqd
 fn forward_pass(model: &Model, data: &mut Data, w: &mut DerivWork, q: &[f64], qd: &[f64], qdd: &[f64], g: &Vec3) {
-    forward_kinematics(model, data, q);
+    // world body poses only (the chain walk on 6- and 7-joint chains)
+    body_poses(model, data, q);
     let a_root = Motion { w: Vec3::zeros(), v: -g };
     for (i, jt) in model.joints.iter().enumerate() {
         let x = &data.kinematics.o_mi[i];

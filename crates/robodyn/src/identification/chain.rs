@@ -82,6 +82,18 @@ pub(crate) trait Pack: Ln {
     /// (sin, cos) per lane, as `sin_cos_lanes_f::<W, F>` computes them (the one-state instance
     /// the same roundings as a state of a W-lane group)
     fn sin_cos_f<const W: usize, const F: bool>(self) -> (Self, Self);
+    /// body i's columns (six pure moments from `col`, then four forces) carried down the chain
+    /// into `io.out`: one column at a time (`carry_moment`, `carry_force`)
+    #[inline(always)]
+    #[allow(clippy::type_complexity)]
+    fn carry_body<const F: bool>(links: &[RzLink], cs: &[(Self, Self)], i: usize, mom: [V3<Self>; 6], frc: [(V3<Self>, V3<Self>); 4], io: &mut GroupIo<'_>, col: usize) {
+        for (c, m) in mom.into_iter().enumerate() {
+            carry_moment::<Self, F>(links, cs, i, m, io, col + c);
+        }
+        for (c, (m, f)) in frc.into_iter().enumerate() {
+            carry_force::<Self, F>(links, cs, i, m, f, io, col + 6 + c);
+        }
+    }
 }
 
 impl Pack for f64 {
@@ -100,6 +112,53 @@ impl Pack for f64 {
     fn sin_cos_f<const W: usize, const F: bool>(self) -> (f64, f64) {
         let (s, c) = sin_cos_lanes_f::<W, F>([self; W]);
         (s[0], c[0])
+    }
+    /// one state: the columns side by side in four lanes (moments 1-4, moments 5-6, the four
+    /// forces), so that each transfer down the chain moves four columns in one vector
+    /// operation; each lane makes the operations of `carry_moment` / `carry_force` in their
+    /// order, so every entry is bit for bit that of the column-by-column walk (and of its lane
+    /// in a batch group)
+    #[inline(always)]
+    fn carry_body<const F: bool>(links: &[RzLink], cs: &[(f64, f64)], i: usize, mom: [V3<f64>; 6], frc: [(V3<f64>, V3<f64>); 4], io: &mut GroupIo<'_>, col: usize) {
+        let mut csl = [(Lanes::<4>::splat(0.0), Lanes::<4>::splat(0.0)); MAX_DOF];
+        for (k, &(c, s)) in cs.iter().enumerate().take(i + 1) {
+            csl[k] = (Lanes::splat(c), Lanes::splat(s));
+        }
+        let pack = |v: &[V3<f64>]| -> V3<Lanes<4>> {
+            let g = |f: fn(&V3<f64>) -> f64| Lanes(std::array::from_fn(|j| v.get(j).map_or(0.0, f)));
+            V3 { x: g(|u| u.x), y: g(|u| u.y), z: g(|u| u.z) }
+        };
+        carry_packed::<F>(links, &csl, i, pack(&mom[..4]), None, io, col, 4);
+        carry_packed::<F>(links, &csl, i, pack(&mom[4..]), None, io, col + 4, 2);
+        let (fm_, ff): (Vec3Arr, Vec3Arr) = (std::array::from_fn(|j| frc[j].0), std::array::from_fn(|j| frc[j].1));
+        carry_packed::<F>(links, &csl, i, pack(&fm_), Some(pack(&ff)), io, col + 6, 4);
+    }
+}
+
+type Vec3Arr = [V3<f64>; 4];
+
+/// `width` columns of one state side by side in four lanes, from `col`: pure moments m (f None,
+/// as `carry_moment`) or forces (m, f) (as `carry_force`), row k getting lane j's z in
+/// out[k p + col + j]
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn carry_packed<const F: bool>(links: &[RzLink], cs: &[(Lanes<4>, Lanes<4>)], i: usize, mut m: V3<Lanes<4>>, mut f: Option<V3<Lanes<4>>>, io: &mut GroupIo<'_>, col: usize, width: usize) {
+    let p = io.p;
+    let mut store = |k: usize, z: Lanes<4>| io.out[k * p + col..k * p + col + width].copy_from_slice(&z.0[..width]);
+    let mut k = i;
+    loop {
+        store(k, m.z);
+        if k == 0 {
+            break;
+        }
+        match f {
+            Some(fk) => {
+                let (a, b) = force_up::<Lanes<4>, F>(&links[k], cs[k], m, fk);
+                (m, f) = (a, Some(b));
+            }
+            None => m = moment_up::<Lanes<4>, F>(&links[k], cs[k], m),
+        }
+        k -= 1;
     }
 }
 
@@ -196,21 +255,15 @@ pub(crate) fn chain_k<T: Pack, const W: usize, const F: bool, const SL: bool>(li
         let (mom, frc) = body_columns::<T, F, SL>(lw, lv, ldw, ldv, lwr);
         // each column in the body frame, then down the chain (one column at a time: a few
         // registers), row k getting its n_z in body frame k
-        let col = 10 * i;
-        for (c, m) in mom.into_iter().enumerate() {
-            let m = match &post {
-                Some(x) => x.rot::<T, F>(m),
-                None => m,
-            };
-            carry_moment::<T, F>(links, &cs, i, m, io, col + c);
-        }
-        for (c, (m, f)) in frc.into_iter().enumerate() {
-            let (m, f) = match &post {
-                Some(x) => x.force_out::<T, F>(m, f),
-                None => (m, f),
-            };
-            carry_force::<T, F>(links, &cs, i, m, f, io, col + 6 + c);
-        }
+        let mom = mom.map(|m| match &post {
+            Some(x) => x.rot::<T, F>(m),
+            None => m,
+        });
+        let frc = frc.map(|(m, f)| match &post {
+            Some(x) => x.force_out::<T, F>(m, f),
+            None => (m, f),
+        });
+        T::carry_body::<F>(links, &cs[..n], i, mom, frc, io, 10 * i);
     }
 }
 

@@ -19,6 +19,30 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     data.o_tool = data.kinematics.o_mi[b].mul(&model.tool_in_body);
 }
 
+/// the world poses of all bodies, `data.kinematics.o_mi`, and nothing else (no parent-relative
+/// poses, no tool): the chain walk (chain.rs) for 6- and 7-joint serial chains whose tool is on
+/// the last body, else `forward_kinematics`. For algorithms that need only the world poses (the
+/// RNEA derivatives); inlined into their `simd::dispatch!` builds.
+#[inline(always)]
+pub fn body_poses(model: &Model, data: &mut Data, q: &[f64]) {
+    if model.is_chain && model.tool_body + 1 == model.nv() {
+        match model.nv() {
+            6 => return body_poses_chain::<6>(model, data, q),
+            7 => return body_poses_chain::<7>(model, data, q),
+            _ => {}
+        }
+    }
+    forward_kinematics(model, data, q);
+}
+
+#[inline(always)]
+fn body_poses_chain<const N: usize>(model: &Model, data: &mut Data, q: &[f64]) {
+    let ch = crate::kinematics::chain::Chain::<N>::new(model);
+    let qa: [f64; N] = std::array::from_fn(|i| q[i]);
+    let o = &mut data.kinematics.o_mi;
+    ch.walk(model, &qa, |i, x| o[i] = x.to_se3());
+}
+
 /// tool pose only, for a serial chain or the tool's support (the fast path of `fk`)
 #[inline]
 pub fn tool_pose(model: &Model, data: &mut Data, q: &[f64]) -> Se3 {
