@@ -124,18 +124,21 @@ impl Pack for f64 {
         for (k, &(c, s)) in cs.iter().enumerate().take(i + 1) {
             csl[k] = (Lanes::splat(c), Lanes::splat(s));
         }
+        // up to four columns into the lanes (zeros beyond)
         let pack = |v: &[V3<f64>]| -> V3<Lanes<4>> {
-            let g = |f: fn(&V3<f64>) -> f64| Lanes(std::array::from_fn(|j| v.get(j).map_or(0.0, f)));
-            V3 { x: g(|u| u.x), y: g(|u| u.y), z: g(|u| u.z) }
+            let mut o = V3 { x: Lanes::<4>::splat(0.0), y: Lanes::<4>::splat(0.0), z: Lanes::<4>::splat(0.0) };
+            for (j, u) in v.iter().enumerate().take(4) {
+                (o.x.0[j], o.y.0[j], o.z.0[j]) = (u.x, u.y, u.z);
+            }
+            o
         };
         carry_packed::<F>(links, &csl, i, pack(&mom[..4]), None, io, col, 4);
         carry_packed::<F>(links, &csl, i, pack(&mom[4..]), None, io, col + 4, 2);
-        let (fm_, ff): (Vec3Arr, Vec3Arr) = (std::array::from_fn(|j| frc[j].0), std::array::from_fn(|j| frc[j].1));
+        let (fm_, ff) = ([frc[0].0, frc[1].0, frc[2].0, frc[3].0], [frc[0].1, frc[1].1, frc[2].1, frc[3].1]);
         carry_packed::<F>(links, &csl, i, pack(&fm_), Some(pack(&ff)), io, col + 6, 4);
     }
 }
 
-type Vec3Arr = [V3<f64>; 4];
 
 /// `width` columns of one state side by side in four lanes, from `col`: pure moments m (f None,
 /// as `carry_moment`) or forces (m, f) (as `carry_force`), row k getting lane j's z in
@@ -144,7 +147,11 @@ type Vec3Arr = [V3<f64>; 4];
 #[allow(clippy::too_many_arguments)]
 fn carry_packed<const F: bool>(links: &[RzLink], cs: &[(Lanes<4>, Lanes<4>)], i: usize, mut m: V3<Lanes<4>>, mut f: Option<V3<Lanes<4>>>, io: &mut GroupIo<'_>, col: usize, width: usize) {
     let p = io.p;
-    let mut store = |k: usize, z: Lanes<4>| io.out[k * p + col..k * p + col + width].copy_from_slice(&z.0[..width]);
+    let mut store = |k: usize, z: Lanes<4>| {
+        for (o, v) in io.out[k * p + col..k * p + col + width].iter_mut().zip(z.0) {
+            *o = v;
+        }
+    };
     let mut k = i;
     loop {
         store(k, m.z);
@@ -255,14 +262,17 @@ pub(crate) fn chain_k<T: Pack, const W: usize, const F: bool, const SL: bool>(li
         let (mom, frc) = body_columns::<T, F, SL>(lw, lv, ldw, ldv, lwr);
         // each column in the body frame, then down the chain (one column at a time: a few
         // registers), row k getting its n_z in body frame k
-        let mom = mom.map(|m| match &post {
-            Some(x) => x.rot::<T, F>(m),
-            None => m,
-        });
-        let frc = frc.map(|(m, f)| match &post {
-            Some(x) => x.force_out::<T, F>(m, f),
-            None => (m, f),
-        });
+        // (in-place loops: `array::map` is not inlined, and its closure, compiled without the
+        // build's target features, called libm's fma for every multiply-add)
+        let (mut mom, mut frc) = (mom, frc);
+        if let Some(x) = &post {
+            for m in mom.iter_mut() {
+                *m = x.rot::<T, F>(*m);
+            }
+            for mf in frc.iter_mut() {
+                *mf = x.force_out::<T, F>(mf.0, mf.1);
+            }
+        }
         T::carry_body::<F>(links, &cs[..n], i, mom, frc, io, 10 * i);
     }
 }
