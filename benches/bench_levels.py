@@ -10,7 +10,7 @@ Rows (robodyn vs peer):
 - single calls from Python, Puma 560 / Panda (DH models, Pinocchio on ``robot.to_urdf()``):
   tool pose ``fk``, ``jacobian``, ``inverse_dynamics``, ``mass_matrix``, ``forward_dynamics``;
   beside each the Python call floor (``_core.Model._noop_q``: the same argument checks, Data
-  lease and fresh output, no kernel; ``_noop_q3`` for the three-argument methods) plus the
+  lease and answer array (reused once dropped, as the single calls' are), no kernel; ``_noop_q3`` for the three-argument methods) plus the
   kernel alone (``_kernel_ns``: the core call in a Rust loop), and measured / (floor + kernel);
 - URDF arms (example-robot-data UR5 and Panda, as ``benches/bench_urdf.py``): RNEA, CRBA, ABA and
   the tool Jacobian vs Pinocchio; RNEA derivatives vs ``computeRNEADerivatives``; the regressor

@@ -164,8 +164,8 @@ impl PyModel {
     }
 
     /// the Python call floor of a single-configuration method (hidden; benches/bench_levels.py):
-    /// the same argument parsing, checks, Data lease and fresh (n,) output as `fk`'s fast path,
-    /// and no kernel (the answer is a copy of q)
+    /// the same argument parsing, checks, Data lease and (n,) answer (`convert::reused_raw`, as
+    /// every single-call fast path) as `fk`'s fast path, and no kernel (the answer is a copy of q)
     fn _noop_q<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         errors::guarded("_noop_q", || {
             let mut lease = self.lease()?;
@@ -178,7 +178,7 @@ impl PyModel {
     }
 
     /// the floor of a (q, qd, qdd) method (hidden; benches/bench_levels.py): three argument
-    /// parses and checks, the Data lease and a fresh (n,) output (a copy of qdd), no kernel
+    /// parses and checks, the Data lease and an (n,) answer (a copy of qdd), no kernel
     fn _noop_q3<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, qd: &Bound<'py, PyAny>, qdd: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         errors::guarded("_noop_q3", || {
             let mut lease = self.lease()?;
