@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use robodyn::dynamics::options::DynOptions;
 use robodyn::motion::path::CubicPath;
-use robodyn::motion::toppra::{self, Bounds, Limits, Options, Robot, Scheme, Solution};
+use robodyn::motion::toppra::{self, Bounds, Limits, Options, Robot, Scheme, Solution, ToolSpeed, UserRows};
 use robodyn::{Data, Error};
 
 /// the values of an array argument, flattened
@@ -27,6 +27,20 @@ fn bounds(obj: Option<&Bound<'_, PyAny>>, what: &str, n: usize) -> PyResult<Opti
     Ok(Some(Bounds { lo: v[..n].to_vec(), hi: v[n..].to_vec() }))
 }
 
+/// user rows from a tuple (a, b, c, lo, hi) of (N+1, m) arrays; None stays None
+fn user_rows(obj: Option<&Bound<'_, PyAny>>, np: usize) -> PyResult<Option<UserRows>> {
+    let Some(o) = obj.filter(|o| !o.is_none()) else { return Ok(None) };
+    let parts: Vec<Bound<'_, PyAny>> = o.try_iter()?.collect::<PyResult<_>>()?;
+    if parts.len() != 5 {
+        return Err(err(Error::Dimension { what: "constraints".into(), expected: "(a, b, c, lo, hi)".into(), got: format!("{} arrays", parts.len()) }));
+    }
+    let names = ["constraint a", "constraint b", "constraint c", "constraint lo", "constraint hi"];
+    let v: Vec<Vec<f64>> = parts.iter().zip(names).map(|(p, w)| values(p, w)).collect::<PyResult<_>>()?;
+    let m = if np > 0 { v[0].len() / np } else { 0 };
+    let [a, b, c, lo, hi]: [Vec<f64>; 5] = v.try_into().expect("five arrays");
+    Ok(Some(UserRows { m, a, b, c, lo, hi }))
+}
+
 /// the path from breakpoints (K + 1,) and coefficients (K, n, 4), ascending powers
 fn path_of(breaks: &Bound<'_, PyAny>, coef: &Bound<'_, PyAny>, n: usize) -> PyResult<CubicPath> {
     CubicPath::new(values(breaks, "path breakpoints")?, values(coef, "path coefficients")?, n).map_err(err)
@@ -35,13 +49,26 @@ fn path_of(breaks: &Bound<'_, PyAny>, coef: &Bound<'_, PyAny>, n: usize) -> PyRe
 /// Time-optimal parameterisation (TOPP-RA) of the cubic path; a dict of arrays (grid, x, u, t,
 /// k_lo, k_hi, mvc) and figures (rounds, worst, seconds = [dynamics, lps, check]).
 #[pyfunction]
-#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6))]
+#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6, tool_speed=None, tool_point=None, constraints=None))]
 #[allow(clippy::too_many_arguments)]
-fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64) -> PyResult<Bound<'py, PyDict>> {
+fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64, tool_speed: Option<f64>, tool_point: Option<&Bound<'py, PyAny>>, constraints: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
     crate::errors::guarded("time_optimal", || {
         let path = path_of(breaks, coef, n)?;
         let grid = values(grid, "gridpoints")?;
-        let lim = Limits { vel: bounds(vlim, "vlim", n)?, acc: bounds(alim, "alim", n)?, tau: bounds(tau_limits, "tau_limits", n)? };
+        let point = match tool_point.filter(|o| !o.is_none()) {
+            None => [0.0; 3],
+            Some(o) => {
+                let v = values(o, "tool point")?;
+                <[f64; 3]>::try_from(v.as_slice()).map_err(|_| err(Error::Dimension { what: "tool point".into(), expected: "3 values [m]".into(), got: format!("{} values", v.len()) }))?
+            }
+        };
+        let lim = Limits {
+            vel: bounds(vlim, "vlim", n)?,
+            acc: bounds(alim, "alim", n)?,
+            tau: bounds(tau_limits, "tau_limits", n)?,
+            tool_speed: tool_speed.map(|vmax| ToolSpeed { vmax, point }),
+            user: user_rows(constraints, grid.len())?,
+        };
         let scheme = match scheme {
             "interpolation" => Scheme::Interpolation,
             "collocation" => Scheme::Collocation,

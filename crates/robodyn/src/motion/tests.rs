@@ -33,7 +33,7 @@ fn trapezoid_time(l: f64, v: f64, a: f64) -> f64 {
 fn single_joint_is_the_trapezoid() {
     for &(l, v, a) in &[(2.0, 1.0, 2.0), (0.3, 1.0, 2.0), (5.0, 2.5, 0.7)] {
         for scheme in [Scheme::Interpolation, Scheme::Collocation] {
-            let lim = Limits { vel: Some(sym(v, 1)), acc: Some(sym(a, 1)), tau: None };
+            let lim = Limits { vel: Some(sym(v, 1)), acc: Some(sym(a, 1)), tau: None, ..Limits::default() };
             let opts = Options { scheme, ..Options::default() };
             let sol = time_optimal(&line(l), None, &lim, &uniform(2000), &opts).unwrap();
             let want = trapezoid_time(l, v, a);
@@ -51,7 +51,7 @@ fn single_joint_is_the_trapezoid() {
 #[test]
 fn controllable_sets_hold_the_solution() {
     let path = CubicPath::new(vec![0.0, 0.5, 1.0], vec![0.0, 1.0, 2.0, -1.0, 0.0, 2.0, -3.0, 4.0, 0.25, 0.5, 0.3, 0.1, 0.1, -1.0, 1.0, 0.0], 2).unwrap();
-    let lim = Limits { vel: Some(sym(1.5, 2)), acc: Some(sym(3.0, 2)), tau: None };
+    let lim = Limits { vel: Some(sym(1.5, 2)), acc: Some(sym(3.0, 2)), tau: None, ..Limits::default() };
     let grid = auto_grid(&path, 200);
     let sol = time_optimal(&path, None, &lim, &grid, &Options::default()).unwrap();
     for i in 0..grid.len() {
@@ -79,12 +79,12 @@ fn torque_limits_hold_and_infeasible_names_the_joint() {
     let mut data = Data::new(&model);
     let opts = DynOptions::rigid(&model);
     let path = line(std::f64::consts::PI);
-    let lim = Limits { vel: Some(sym(3.0, 1)), acc: None, tau: Some(sym(12.0, 1)) };
+    let lim = Limits { vel: Some(sym(3.0, 1)), acc: None, tau: Some(sym(12.0, 1)), ..Limits::default() };
     let mut rb = Robot { model: &model, data: &mut data, opts };
     let sol = time_optimal(&path, Some(&mut rb), &lim, &uniform(300), &Options::default()).unwrap();
     assert!(sol.worst <= 1e-6 && sol.duration() > 0.0);
     // gravity alone needs 9.81 N m at the horizontal: a 5 N m limit cannot hold it
-    let weak = Limits { vel: None, acc: None, tau: Some(sym(5.0, 1)) };
+    let weak = Limits { vel: None, acc: None, tau: Some(sym(5.0, 1)), ..Limits::default() };
     let e = time_optimal(&path, Some(&mut rb), &weak, &uniform(300), &Options::default()).unwrap_err().to_string();
     assert!(e.contains("joint q1") && e.contains("5") && e.contains("infeasible at s = "), "{e}");
 }

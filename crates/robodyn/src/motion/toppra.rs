@@ -6,7 +6,16 @@
 //! Every limit is of the second-order form a(s) u + b(s) x + c(s) in [lo, hi] (eq. 3): joint
 //! acceleration qdd = q' u + q'' x; joint torque tau = M q' u + (M q'' + C(q, q') q') x + g(q)
 //! [+ Coulomb friction signed by q' (s_dot >= 0)], its coefficients from three RNEA calls per
-//! gridpoint; joint velocity q' s_dot in [lo, hi] as a bound on x (first-order).
+//! gridpoint; user rows a u + b x + c in [lo, hi] given at the gridpoints; joint velocity
+//! q' s_dot in [lo, hi] and the tool's linear speed |J_v q' + (J_w q') x R p| s_dot <= v_max as
+//! bounds on x (first-order).
+//!
+//! Viscous friction F_v q' s_dot = F_v q' sqrt(x) is neither: it enters the torque rows through
+//! the tangent of sqrt(x) at a point x0_i per gridpoint, exact at x0_i. The parameterisation is
+//! first solved without it (x0 = that solution), then again with the tangents at the last
+//! solution until x stops changing (sequential linear programming; at the fixed point every
+//! torque row holds exactly at the solution and the optimality conditions are those of the
+//! true constraint).
 //!
 //! 1. backward pass: the controllable sets K_i = [x_lo, x_hi] (Alg. 1, eq. 12), two LPs per stage;
 //! 2. forward pass: greedy x_{i+1} = max reachable within K_{i+1} (Alg. 1, line 8);
@@ -18,6 +27,8 @@ use super::path::CubicPath;
 use crate::dynamics::options::{friction, DynOptions};
 use crate::dynamics::rnea::inverse_dynamics;
 use crate::error::{Error, Result};
+use crate::kinematics::jacobian::{compute_jacobian, Frame};
+use crate::math::Vec3;
 use crate::model::data::Data;
 use crate::model::{JointType, Model};
 use std::time::Instant;
@@ -49,6 +60,38 @@ pub struct Limits {
     pub acc: Option<Bounds>,
     /// joint torque or force [N m or N]
     pub tau: Option<Bounds>,
+    /// the tool's linear speed (needs the robot)
+    pub tool_speed: Option<ToolSpeed>,
+    /// user constraints of the second-order form, values at the gridpoints
+    pub user: Option<UserRows>,
+}
+
+/// a limit on the linear speed of a point fixed in the robot's tool frame
+#[derive(Clone, Copy, Debug)]
+pub struct ToolSpeed {
+    /// the largest speed [m/s], > 0
+    pub vmax: f64,
+    /// the point in the tool frame [m]
+    pub point: [f64; 3],
+}
+
+/// m user constraints a(s) u + b(s) x + c(s) in [lo(s), hi(s)] at each gridpoint: every array
+/// (N+1, m) row-major; an infinite lo or hi drops that side. Between gridpoints (dense check)
+/// each value is interpolated linearly.
+#[derive(Clone, Debug, Default)]
+pub struct UserRows {
+    /// constraints per gridpoint
+    pub m: usize,
+    /// the coefficient of u = s_ddot
+    pub a: Vec<f64>,
+    /// the coefficient of x = s_dot^2
+    pub b: Vec<f64>,
+    /// the constant term
+    pub c: Vec<f64>,
+    /// lower bounds (may be -inf)
+    pub lo: Vec<f64>,
+    /// upper bounds (may be +inf)
+    pub hi: Vec<f64>,
 }
 
 /// options of one parameterisation
@@ -106,8 +149,8 @@ impl Solution {
     }
 }
 
-/// the robot part of a torque limit: the model and the options of its dynamics (gravity;
-/// `friction` adds Coulomb friction to c(s) and viscous friction through a tangent bound)
+/// the robot part of a torque or tool-speed limit: the model and the options of its dynamics
+/// (gravity; `friction` adds Coulomb friction to c(s) and viscous friction exactly, see above)
 pub struct Robot<'a> {
     /// the model
     pub model: &'a Model,
@@ -118,7 +161,7 @@ pub struct Robot<'a> {
 }
 
 /// q' and q'' of every joint at every gridpoint, the torque coefficients a, b, c and the
-/// viscous slope k = Fv q' (each (N+1, n)), the velocity bound on x (N+1,)
+/// viscous slope k = Fv q' (each (N+1, n)), the tool's speed per unit path speed (N+1,)
 struct Coeffs {
     n: usize,
     dq: Vec<f64>,
@@ -127,6 +170,19 @@ struct Coeffs {
     tb: Vec<f64>,
     tc: Vec<f64>,
     kv: Vec<f64>,
+    tool: Vec<f64>,
+}
+
+/// |J_v q' + (J_w q') x (R p)|: the speed of the tool point per unit path speed (runs FK)
+fn tool_rate(model: &Model, data: &mut Data, q: &[f64], dq: &[f64], point: &[f64; 3]) -> f64 {
+    compute_jacobian(model, data, q, Frame::Base);
+    let (mut v, mut w) = (Vec3::zeros(), Vec3::zeros());
+    for (j, &d) in dq.iter().enumerate() {
+        v += Vec3::new(data.jac[(0, j)], data.jac[(1, j)], data.jac[(2, j)]) * d;
+        w += Vec3::new(data.jac[(3, j)], data.jac[(4, j)], data.jac[(5, j)]) * d;
+    }
+    let r = data.o_tool.r * Vec3::new(point[0], point[1], point[2]);
+    (v + w.cross(&r)).norm()
 }
 
 /// a grid of at least `min_points` points that holds every breakpoint of the path, each
@@ -158,13 +214,20 @@ fn check_bounds(what: &str, b: &Bounds, n: usize, straddle_zero: bool) -> Result
 }
 
 /// q', q'' and the torque coefficients at every gridpoint (three RNEA calls per gridpoint)
-fn fill_coeffs(path: &CubicPath, grid: &[f64], mut robot: Option<&mut Robot>, c: &mut Coeffs, q: &mut [f64], zero: &[f64], t0: &mut [f64], t1: &mut [f64]) {
+#[allow(clippy::too_many_arguments)]
+fn fill_coeffs(path: &CubicPath, grid: &[f64], lim: &Limits, mut robot: Option<&mut Robot>, c: &mut Coeffs, q: &mut [f64], zero: &[f64], t0: &mut [f64], t1: &mut [f64]) {
     let n = c.n;
     for (i, &s) in grid.iter().enumerate() {
         let r = i * n..(i + 1) * n;
         path.eval(s, q, &mut c.dq[r.clone()], &mut c.ddq[r.clone()]);
         let Some(rb) = robot.as_deref_mut() else { continue };
         let data = &mut *rb.data;
+        if let Some(ts) = &lim.tool_speed {
+            c.tool[i] = tool_rate(rb.model, data, q, &c.dq[r.clone()], &ts.point);
+        }
+        if lim.tau.is_none() {
+            continue;
+        }
         // c = g(q); a = RNEA(q, 0, q') - g; b = RNEA(q, q', q'') - g (armature in a and b)
         let rigid = DynOptions { friction: false, ..rb.opts };
         inverse_dynamics(rb.model, data, q, zero, zero, &rigid, None, &mut c.tc[r.clone()]);
@@ -186,10 +249,17 @@ fn fill_coeffs(path: &CubicPath, grid: &[f64], mut robot: Option<&mut Robot>, c:
     }
 }
 
-/// the largest x the velocity limits allow at gridpoint i (tightened by delta)
+/// the largest x the velocity and tool-speed limits allow at gridpoint i (tightened by delta)
 fn x_vel(lim: &Limits, c: &Coeffs, i: usize, delta: f64) -> f64 {
-    let Some(v) = &lim.vel else { return X_BIG };
     let mut x = X_BIG;
+    if let Some(ts) = &lim.tool_speed {
+        let r = c.tool[i];
+        if r > 0.0 {
+            let bound = ts.vmax * (1.0 - delta) / r;
+            x = x.min(bound * bound);
+        }
+    }
+    let Some(v) = &lim.vel else { return x };
     for j in 0..c.n {
         let d = c.dq[i * c.n + j];
         let bound = if d > 0.0 { v.hi[j] / d } else if d < 0.0 { v.lo[j] / d } else { continue };
@@ -214,14 +284,41 @@ fn push_row(rows: &mut Vec<[f64; 3]>, a: f64, b: f64, c: f64) {
     }
 }
 
+/// the larger finite magnitude of a [lo, hi] pair (1 where both are 0 or infinite): the scale
+/// of relative excess and tightening
+#[inline]
+fn scale_of(lo: f64, hi: f64) -> f64 {
+    let f = |v: f64| if v.is_finite() { v.abs() } else { 0.0 };
+    let s = f(lo).max(f(hi));
+    if s > 0.0 {
+        s
+    } else {
+        1.0
+    }
+}
+
 /// the rows of gridpoint i, with u standing for u and x for x + 2 `shift` u (shift = 0: the
-/// collocation rows; shift = Delta: the rows of s_{i+1} seen from stage i)
-fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, xv: f64) {
+/// collocation rows; shift = Delta: the rows of s_{i+1} seen from stage i); viscous friction
+/// through the tangent of sqrt(x) at `x0` (None: left out)
+#[allow(clippy::too_many_arguments)]
+fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, x0: Option<f64>) {
     let n = c.n;
     let tight = |lo: f64, hi: f64| {
-        let w = delta * lo.abs().max(hi.abs());
+        let w = delta * scale_of(lo, hi);
         (lo + w, hi - w)
     };
+    if let Some(us) = &lim.user {
+        for k in i * us.m..(i + 1) * us.m {
+            let (a, b, cc) = (us.a[k], us.b[k], us.c[k]);
+            let (lo, hi) = tight(us.lo[k], us.hi[k]);
+            if hi.is_finite() {
+                push_row(rows, a + 2.0 * shift * b, b, cc - hi);
+            }
+            if lo.is_finite() {
+                push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
+            }
+        }
+    }
     if let Some(acc) = &lim.acc {
         for j in 0..n {
             let (a, b) = (c.dq[i * n + j], c.ddq[i * n + j]);
@@ -231,17 +328,18 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
         }
     }
     if let Some(tau) = &lim.tau {
-        // viscous k sqrt(x) <= k (x / (2 sqrt(x0)) + sqrt(x0) / 2) for k > 0 (the tangent at x0)
-        let x0 = if xv < X_BIG { xv.max(1e-12) } else { 1.0 };
-        let r0 = x0.sqrt();
+        // viscous k sqrt(x) ~ k (x / (2 r0) + r0 / 2), the tangent at x0 = r0^2 (equal at x0)
+        let r0 = x0.map(|x| x.max(1e-12).sqrt());
         for j in 0..n {
             let k = i * n + j;
-            let (a, b, cc, kv) = (c.ta[k], c.tb[k], c.tc[k], c.kv[k]);
+            let (a, mut b, mut cc, kv) = (c.ta[k], c.tb[k], c.tc[k], c.kv[k]);
+            if let Some(r0) = r0 {
+                b += kv / (2.0 * r0);
+                cc += kv * r0 / 2.0;
+            }
             let (lo, hi) = tight(tau.lo[j], tau.hi[j]);
-            let (bu, cu) = if kv > 0.0 { (b + kv / (2.0 * r0), cc + kv * r0 / 2.0) } else { (b, cc) };
-            let (bl, cl) = if kv < 0.0 { (b + kv / (2.0 * r0), cc + kv * r0 / 2.0) } else { (b, cc) };
-            push_row(rows, a + 2.0 * shift * bu, bu, cu - hi);
-            push_row(rows, -a - 2.0 * shift * bl, -bl, lo - cl);
+            push_row(rows, a + 2.0 * shift * b, b, cc - hi);
+            push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
         }
     }
 }
@@ -277,12 +375,15 @@ impl Stage {
 }
 
 /// everything one stage LP reads
+#[derive(Clone, Copy)]
 struct Problem<'a> {
     lim: &'a Limits,
     c: &'a Coeffs,
     grid: &'a [f64],
     delta: &'a [f64],
     xv: &'a [f64],
+    /// the tangent points of the viscous friction (None: without it)
+    x0: Option<&'a [f64]>,
     scheme: Scheme,
 }
 
@@ -291,10 +392,10 @@ impl Problem<'_> {
     /// [k_lo, k_hi])
     fn stage_rows(&self, st: &mut Stage, i: usize, k_lo: f64, k_hi: f64) {
         st.rows.clear();
-        push_point_rows(&mut st.rows, self.lim, self.c, i, 0.0, self.delta[i], self.xv[i]);
+        push_point_rows(&mut st.rows, self.lim, self.c, i, 0.0, self.delta[i], self.x0.map(|x| x[i]));
         let h = self.grid[i + 1] - self.grid[i];
         if self.scheme == Scheme::Interpolation {
-            push_point_rows(&mut st.rows, self.lim, self.c, i + 1, h, self.delta[i + 1], self.xv[i + 1]);
+            push_point_rows(&mut st.rows, self.lim, self.c, i + 1, h, self.delta[i + 1], self.x0.map(|x| x[i + 1]));
         }
         push_row(&mut st.rows, 2.0 * h, 1.0, -k_hi);
         push_row(&mut st.rows, -2.0 * h, -1.0, k_lo);
@@ -337,7 +438,7 @@ fn backward(p: &Problem, st: &mut Stage, x_end: f64, k_lo: &mut [f64], k_hi: &mu
     let nn = p.grid.len() - 1;
     // the end speed must satisfy the last gridpoint's own limits for some u
     st.rows.clear();
-    push_point_rows(&mut st.rows, p.lim, p.c, nn, 0.0, p.delta[nn], p.xv[nn]);
+    push_point_rows(&mut st.rows, p.lim, p.c, nn, 0.0, p.delta[nn], p.x0.map(|x| x[nn]));
     if x_end > p.xv[nn] * (1.0 + 1e-9) || lp2d::solve_u(1.0, x_end, &st.rows, -U_BIG, U_BIG).is_none() {
         return Err(nn);
     }
@@ -380,7 +481,7 @@ fn forward(p: &Problem, st: &mut Stage, x0: f64, k_lo: &[f64], k_hi: &[f64], x: 
 fn max_velocity_curve(p: &Problem, st: &mut Stage, mvc: &mut [f64]) {
     for (i, m) in mvc.iter_mut().enumerate() {
         st.rows.clear();
-        push_point_rows(&mut st.rows, p.lim, p.c, i, 0.0, 0.0, p.xv[i]);
+        push_point_rows(&mut st.rows, p.lim, p.c, i, 0.0, 0.0, p.x0.map(|x| x[i]));
         st.set_order(0);
         *m = lp2d::solve([0.0, 1.0], &st.rows, &st.order, [-U_BIG, 0.0], [U_BIG, p.xv[i]]).map_or(0.0, |s| s.y[1]);
     }
@@ -400,17 +501,41 @@ fn peak(v: impl Fn(usize) -> f64, m: usize) -> f64 {
     v(k).max(y1 + 0.5 * t * (y2 - y0) + 0.5 * t * t * curv)
 }
 
-/// the largest relative excess of any limit on interval i at `m` interior points and both ends
-/// (each limit's peak between the points by parabolic interpolation); `vals` holds (m + 2, 3 n)
+/// v0 + theta (v1 - v0), exact at the ends; an infinite bound (the loose side) stays infinite
+#[inline]
+fn lerp(v0: f64, v1: f64, theta: f64) -> f64 {
+    if v0 == v1 || theta == 0.0 {
+        v0
+    } else if theta == 1.0 {
+        v1
+    } else if v0.is_finite() && v1.is_finite() {
+        v0 + theta * (v1 - v0)
+    } else if v0.is_finite() {
+        v1
+    } else {
+        v0
+    }
+}
+
+/// the columns of one dense-check sample: qd, qdd, tau (n each), the tool speed, the user rows
+fn check_width(n: usize, lim: &Limits) -> usize {
+    3 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m)
+}
+
+/// the largest relative excess of any limit on interval i (grid[i]..grid[i+1], x = x0 at its
+/// start, s_ddot = u) at `m` interior points and both ends (each limit's peak between the points
+/// by parabolic interpolation); `vals` holds (m + 2, check_width)
 #[allow(clippy::too_many_arguments)]
-fn interval_excess(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, s0: f64, h: f64, x0: f64, u: f64, m: usize, buf: &mut [Vec<f64>; 5], vals: &mut [f64]) -> f64 {
+fn interval_excess(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], i: usize, x0: f64, u: f64, m: usize, buf: &mut [Vec<f64>; 5], vals: &mut [f64]) -> f64 {
     let n = path.n;
+    let (s0, h) = (grid[i], grid[i + 1] - grid[i]);
     let [q, dq, ddq, qd, qdd] = buf;
-    let rel = |v: f64, lo: f64, hi: f64| (v - hi).max(lo - v) / lo.abs().max(hi.abs());
-    let w = 3 * n;
+    let rel = |v: f64, lo: f64, hi: f64| (v - hi).max(lo - v) / scale_of(lo, hi);
+    let w = check_width(n, lim);
     vals.fill(f64::NEG_INFINITY);
     for k in 0..m + 2 {
-        let ds = h * k as f64 / (m + 1) as f64;
+        let theta = k as f64 / (m + 1) as f64;
+        let ds = h * theta;
         let x = (x0 + 2.0 * u * ds).max(0.0);
         let sd = x.sqrt();
         path.eval(s0 + ds, q, dq, ddq);
@@ -424,6 +549,17 @@ fn interval_excess(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>
         }
         if let Some(a) = &lim.acc {
             (0..n).for_each(|j| row[n + j] = rel(qdd[j], a.lo[j], a.hi[j]));
+        }
+        if let Some(us) = &lim.user {
+            // the rows interpolated linearly between the gridpoints
+            for r in 0..us.m {
+                let at = |v: &[f64]| lerp(v[i * us.m + r], v[(i + 1) * us.m + r], theta);
+                let val = at(&us.a) * u + at(&us.b) * x + at(&us.c);
+                row[3 * n + 1 + r] = rel(val, at(&us.lo), at(&us.hi));
+            }
+        }
+        if let (Some(ts), Some(rb)) = (&lim.tool_speed, robot.as_deref_mut()) {
+            row[3 * n] = (tool_rate(rb.model, rb.data, q, dq, &ts.point) * sd - ts.vmax) / ts.vmax;
         }
         if let (Some(t), Some(rb)) = (&lim.tau, robot.as_deref_mut()) {
             // the true torque, friction included (dq is free again: it holds tau)
@@ -448,20 +584,8 @@ fn times(grid: &[f64], x: &[f64], t: &mut [f64]) -> Result<()> {
     Ok(())
 }
 
-/// Time-optimal parameterisation of `path` on `grid` under `lim` (torque limits need `robot`).
-///
-/// ```
-/// use robodyn::motion::{path::CubicPath, toppra::{time_optimal, Bounds, Limits, Options}};
-/// // one joint, q = s on [0, 1]: v <= 1, a <= 2 gives the trapezoid of 1.5 s
-/// let path = CubicPath::new(vec![0.0, 1.0], vec![0.0, 1.0, 0.0, 0.0], 1).unwrap();
-/// let lim = Limits { vel: Some(Bounds { lo: vec![-1.0], hi: vec![1.0] }), acc: Some(Bounds { lo: vec![-2.0], hi: vec![2.0] }), tau: None };
-/// let grid: Vec<f64> = (0..=1000).map(|k| k as f64 / 1000.0).collect();
-/// let sol = time_optimal(&path, None, &lim, &grid, &Options::default()).unwrap();
-/// assert!((sol.duration() - 1.5).abs() < 2e-3);
-/// ```
-pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options) -> Result<Solution> {
-    let n = path.n;
-    check_grid(path, grid)?;
+/// the limits checked against the path, the grid and the robot
+fn check_limits_input(lim: &Limits, n: usize, np: usize, robot: Option<&Robot>) -> Result<()> {
     if let Some(v) = &lim.vel {
         check_bounds("velocity", v, n, true)?;
     }
@@ -470,50 +594,136 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     }
     if let Some(t) = &lim.tau {
         check_bounds("torque", t, n, false)?;
-        match robot.as_deref() {
-            None => return Err(Error::OutOfRange { what: "time_optimal".into(), detail: "torque limits need a robot".into() }),
+    }
+    if let Some(ts) = &lim.tool_speed {
+        if !(ts.vmax.is_finite() && ts.vmax > 0.0) {
+            return Err(Error::OutOfRange { what: "tool_speed".into(), detail: format!("expected a finite speed > 0 m/s, got {}", ts.vmax) });
+        }
+        crate::error::check_finite("tool point", &ts.point)?;
+    }
+    if let Some(us) = &lim.user {
+        check_user(us, np)?;
+    }
+    if lim.tau.is_some() || lim.tool_speed.is_some() {
+        match robot {
+            None => return Err(Error::OutOfRange { what: "time_optimal".into(), detail: "torque and tool-speed limits need a robot".into() }),
             Some(r) if r.model.nv() != n => return Err(Error::Dimension { what: "time_optimal path".into(), expected: format!("{} joints (the robot's)", r.model.nv()), got: format!("{n} joints") }),
             _ => {}
         }
     }
+    Ok(())
+}
+
+/// user rows: (np, m) arrays, finite coefficients, lo <= hi (either may be infinite)
+fn check_user(us: &UserRows, np: usize) -> Result<()> {
+    let want = np * us.m;
+    for (name, v) in [("a", &us.a), ("b", &us.b), ("c", &us.c), ("lo", &us.lo), ("hi", &us.hi)] {
+        if v.len() != want {
+            return Err(Error::Dimension { what: format!("constraint {name}"), expected: format!("{np} gridpoints x {} constraints = {want} values", us.m), got: format!("{} values", v.len()) });
+        }
+        if ["a", "b", "c"].contains(&name) {
+            crate::error::check_finite(&format!("constraint {name}"), v)?;
+        } else if let Some(k) = v.iter().position(|x| x.is_nan()) {
+            return Err(Error::OutOfRange { what: format!("constraint {name}"), detail: format!("constraint {} at gridpoint {} is NaN", k % us.m + 1, k / us.m + 1) });
+        }
+    }
+    if let Some(k) = (0..want).find(|&k| !(us.lo[k] <= us.hi[k])) {
+        return Err(Error::OutOfRange { what: "constraint bounds".into(), detail: format!("constraint {} at gridpoint {}: expected lo <= hi, got [{}, {}]", k % us.m + 1, k / us.m + 1, us.lo[k], us.hi[k]) });
+    }
+    Ok(())
+}
+
+/// the largest number of tangent updates of the viscous friction per round
+const MAX_TANGENT_UPDATES: usize = 30;
+
+/// one round: controllable sets and the greedy pass, repeated with the viscous tangents at the
+/// last solution until x stops changing (`x0` holds the tangent points, None before the first
+/// solution); Err(i): the first empty controllable set
+fn solve_round(p: &Problem, st: &mut Stage, opts: &Options, x0: &mut Option<Vec<f64>>, viscous: bool, sol: &mut Solution) -> std::result::Result<(), (usize, bool)> {
+    let x_start = opts.sd_start * opts.sd_start;
+    for it in 0..MAX_TANGENT_UPDATES {
+        let p = &Problem { x0: x0.as_deref(), ..*p };
+        if let Err(i) = backward(p, st, opts.sd_end * opts.sd_end, &mut sol.k_lo, &mut sol.k_hi) {
+            if it > 0 {
+                // a tangent away from the last solution emptied a set: keep the last solution
+                return Ok(());
+            }
+            return Err((i, false));
+        }
+        if x_start > sol.k_hi[0] * (1.0 + 1e-9) + 1e-12 {
+            return Err((0, true));
+        }
+        forward(p, st, x_start.max(sol.k_lo[0]), &sol.k_lo, &sol.k_hi, &mut sol.x, &mut sol.u);
+        if !viscous {
+            return Ok(());
+        }
+        let top = sol.x.iter().fold(0.0f64, |m, &v| m.max(v));
+        let change = x0.as_ref().map_or(f64::INFINITY, |old| old.iter().zip(&sol.x).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())));
+        *x0 = Some(sol.x.clone());
+        if change <= 1e-10 * top.max(1e-12) {
+            return Ok(());
+        }
+    }
+    Ok(())
+}
+
+/// Time-optimal parameterisation of `path` on `grid` under `lim` (torque and tool-speed limits
+/// need `robot`).
+///
+/// ```
+/// use robodyn::motion::{path::CubicPath, toppra::{time_optimal, Bounds, Limits, Options}};
+/// // one joint, q = s on [0, 1]: v <= 1, a <= 2 gives the trapezoid of 1.5 s
+/// let path = CubicPath::new(vec![0.0, 1.0], vec![0.0, 1.0, 0.0, 0.0], 1).unwrap();
+/// let lim = Limits { vel: Some(Bounds { lo: vec![-1.0], hi: vec![1.0] }), acc: Some(Bounds { lo: vec![-2.0], hi: vec![2.0] }), ..Limits::default() };
+/// let grid: Vec<f64> = (0..=1000).map(|k| k as f64 / 1000.0).collect();
+/// let sol = time_optimal(&path, None, &lim, &grid, &Options::default()).unwrap();
+/// assert!((sol.duration() - 1.5).abs() < 2e-3);
+/// ```
+pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options) -> Result<Solution> {
+    let n = path.n;
+    check_grid(path, grid)?;
+    let np = grid.len();
+    check_limits_input(lim, n, np, robot.as_deref())?;
     for (name, v) in [("sd_start", opts.sd_start), ("sd_end", opts.sd_end)] {
         if !(v.is_finite() && v >= 0.0) {
             return Err(Error::OutOfRange { what: name.into(), detail: format!("expected a finite path speed >= 0, got {v}") });
         }
     }
-    let np = grid.len();
     let t_start = Instant::now();
     // every buffer, sized once
     let z = || vec![0.0; np * n];
-    let mut c = Coeffs { n, dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z() };
+    let mut c = Coeffs { n, dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
     let (mut q, zero, mut t0, mut t1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    fill_coeffs(path, grid, robot.as_deref_mut(), &mut c, &mut q, &zero, &mut t0, &mut t1);
+    fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c, &mut q, &zero, &mut t0, &mut t1);
+    let viscous = lim.tau.is_some() && c.kv.iter().any(|&k| k != 0.0);
     let t_dyn = t_start.elapsed().as_secs_f64();
     let mut sol = Solution { grid: grid.to_vec(), x: vec![0.0; np], u: vec![0.0; np], t: vec![0.0; np], k_lo: vec![0.0; np], k_hi: vec![0.0; np], mvc: vec![0.0; np], ..Default::default() };
     let mut delta = vec![0.0; np];
     let mut xv = vec![0.0; np];
-    let per_point = 4 * n + 2;
+    let mut x0: Option<Vec<f64>> = None;
+    let per_point = 4 * n + 2 + lim.user.as_ref().map_or(0, |u| 2 * u.m);
     let mut st = Stage::with_capacity(2 * per_point + 2);
     let mut buf: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut vals = vec![0.0; (opts.check_points.max(1) + 2) * 3 * n];
+    let mut vals = vec![0.0; (opts.check_points.max(1) + 2) * check_width(n, lim)];
     let (mut t_lp, mut t_check) = (0.0, 0.0);
     loop {
         let t_a = Instant::now();
         for (i, x) in xv.iter_mut().enumerate() {
             *x = x_vel(lim, &c, i, delta[i]);
         }
-        let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, scheme: opts.scheme };
-        if let Err(i) = backward(&p, &mut st, opts.sd_end * opts.sd_end, &mut sol.k_lo, &mut sol.k_hi) {
-            if i == np - 1 && worst_at_rest(lim, &c, i).is_none() {
-                return Err(Error::OutOfRange { what: "sd_end".into(), detail: format!("the path speed {} at the end breaks the limits there (largest allowed {:.6})", opts.sd_end, p.xv[i].min(X_BIG).sqrt()) });
+        let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, x0: None, scheme: opts.scheme };
+        match solve_round(&p, &mut st, opts, &mut x0, viscous, &mut sol) {
+            Ok(()) => {}
+            Err((_, true)) => {
+                return Err(Error::OutOfRange { what: "sd_start".into(), detail: format!("the path speed {} at the start is more than the limits allow while staying on the path (largest {:.6})", opts.sd_start, sol.k_hi[0].sqrt()) });
             }
-            return Err(infeasible(lim, &c, robot.as_deref(), grid, i));
+            Err((i, false)) => {
+                if i == np - 1 && worst_at_rest(lim, &c, i).is_none() {
+                    return Err(Error::OutOfRange { what: "sd_end".into(), detail: format!("the path speed {} at the end breaks the limits there (largest allowed {:.6})", opts.sd_end, xv[i].min(X_BIG).sqrt()) });
+                }
+                return Err(infeasible(lim, &c, robot.as_deref(), grid, i));
+            }
         }
-        let x0 = opts.sd_start * opts.sd_start;
-        if x0 > sol.k_hi[0] * (1.0 + 1e-9) + 1e-12 {
-            return Err(Error::OutOfRange { what: "sd_start".into(), detail: format!("the path speed {} at the start is more than the limits allow while staying on the path (largest {:.6})", opts.sd_start, sol.k_hi[0].sqrt()) });
-        }
-        forward(&p, &mut st, x0.max(sol.k_lo[0]), &sol.k_lo, &sol.k_hi, &mut sol.x, &mut sol.u);
         t_lp += t_a.elapsed().as_secs_f64();
         if opts.check_points == 0 {
             break;
@@ -523,7 +733,7 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
         let mut worst = 0.0f64;
         let mut any = false;
         for i in 0..np - 1 {
-            let e = interval_excess(path, lim, robot.as_deref_mut(), grid[i], grid[i + 1] - grid[i], sol.x[i], sol.u[i], opts.check_points, &mut buf, &mut vals);
+            let e = interval_excess(path, lim, robot.as_deref_mut(), grid, i, sol.x[i], sol.u[i], opts.check_points, &mut buf, &mut vals);
             worst = worst.max(e);
             if e > opts.tol {
                 any = true;
@@ -540,7 +750,7 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
         sol.rounds += 1;
     }
     let t_c = Instant::now();
-    let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, scheme: opts.scheme };
+    let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, x0: x0.as_deref(), scheme: opts.scheme };
     max_velocity_curve(&p, &mut st, &mut sol.mvc);
     times(grid, &sol.x, &mut sol.t)?;
     sol.seconds = [t_dyn, t_lp, t_check + t_c.elapsed().as_secs_f64()];
