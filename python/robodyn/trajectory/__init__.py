@@ -6,7 +6,8 @@ Joint space (each returns a :class:`Trajectory`; scalars or joint vectors):
 and the Robotics-Toolbox-like ``jtraj`` and ``mtraj``.
 
 Time-optimal motion along a path: ``spline_path`` (a C2 cubic through waypoints) and
-``time_optimal`` (TOPP-RA under velocity, acceleration and torque limits, in Rust);
+``time_optimal`` (TOPP-RA under velocity, acceleration, torque, tool-speed and user
+(``PathConstraint``) limits, in Rust), ``blended_path`` (lines with blended corners);
 ``jerk_limited`` (time-optimal jerk-limited synchronised PTP, Ruckig as its engine).
 
 Cartesian space (each returns a :class:`CartesianPath`): ``line`` (straight line + SLERP),
@@ -33,8 +34,9 @@ from .cartesian import (CartesianPath, arc, cartesian_to_joint, chain, dls_ik, l
                         pose_xyzrpy, q2r, r2q, r2rpy, rpy2r, slerp)
 from .rtb import MstrajResult, ctraj, mstraj, trapezoidal_s
 from ..collision.trajectory_check import check_collisions  # issue 20
-from .spline_path import CornerError, SplinePath, as_path, spline_path
-from .time_optimal import InfeasiblePathError, TimeOptimalTrajectory, time_optimal
+from .spline_path import CornerError, SplinePath, as_path, blended_path, spline_path
+from .time_optimal import (InfeasiblePathError, PathConstraint, PathLimitViolation, TimeOptimalTrajectory,
+                           time_optimal)
 from .jerk_limited import JerkLimitedTrajectory, jerk_limited
 
 __all__ = [
@@ -46,5 +48,6 @@ __all__ = [
     "pose_xyzrpy", "rpy2r", "r2rpy", "r2q", "q2r", "slerp",
     "ctraj", "mstraj", "MstrajResult", "trapezoidal_s", "check_collisions",
     "spline_path", "SplinePath", "as_path", "CornerError", "time_optimal", "TimeOptimalTrajectory",
-    "InfeasiblePathError", "jerk_limited", "JerkLimitedTrajectory",
+    "InfeasiblePathError", "PathConstraint", "PathLimitViolation", "blended_path", "jerk_limited",
+    "JerkLimitedTrajectory",
 ]

@@ -51,12 +51,24 @@ class LimitViolation(NamedTuple):
     value: float
     limit: float
 
+    def sided(self):
+        """the text of a signed value beyond one side's limit (positions; every quantity of a
+        time-optimal motion, see PathLimitViolation)"""
+        side = "upper" if self.value > self.limit else "lower"
+        return f"{self.name()} = {self.value:.6g} exceeds its {side} limit {self.limit:.6g} at t = {self.time:.6g} s"
+
+    def name(self):
+        """the quantity as a person reads it: q3, qd1, tau2, v_tool, constraint 1"""
+        if self.quantity == "v_tool":
+            return "v_tool"
+        if self.quantity == "constraint":
+            return f"constraint {self.joint + 1}"
+        return f"{self.quantity}{self.joint + 1}"
+
     def __str__(self):
-        name = f"{self.quantity}{self.joint + 1}"
         if self.quantity == "q":
-            side = "upper" if self.value > self.limit else "lower"
-            return (f"{name} = {self.value:.6g} exceeds its {side} limit {self.limit:.6g} "
-                    f"at t = {self.time:.6g} s")
+            return self.sided()
+        name = self.name()
         return f"{name}: |{name}| = {self.value:.6g} exceeds the limit {self.limit:.6g} at t = {self.time:.6g} s"
 
 

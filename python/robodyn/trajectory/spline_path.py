@@ -3,7 +3,9 @@
 ``spline_path(waypoints, s=None, bc_type="not-a-knot")`` is scipy's ``CubicSpline`` through the
 waypoints (the same arguments give the same spline); a scipy ``CubicSpline`` or ``PPoly`` of
 degree <= 3 and an existing :class:`~robodyn.trajectory.Trajectory` are accepted as paths too
-(:func:`as_path`). A path must be C1: a corner (a jump of q'(s)) is refused, naming the waypoint.
+(:func:`as_path`). A path must be C1: a corner (a jump of q'(s)) is refused, naming the waypoint,
+or blended on request: ``blended_path(waypoints, max_deviation)`` (straight lines in joint space
+with a parabolic blend at each corner, Kunz & Stilman 2012) and ``as_path(path, blend=...)``.
 
 >>> import numpy as np, robodyn.trajectory as rt
 >>> p = rt.spline_path([[0.0, 0.0], [1.0, 0.5], [0.5, 1.0]])
@@ -25,7 +27,7 @@ class CornerError(RangeError):
     >>> rt.as_path(PPoly([[1.0, -1.0], [0.0, 1.0]], [0.0, 1.0, 2.0]))
     Traceback (most recent call last):
     ...
-    robodyn.trajectory.spline_path.CornerError: path: a corner at waypoint 2 (s = 1): q1' jumps from 1 to -1 (a time-optimal path must be C1; pass a spline through the waypoints)
+    robodyn.trajectory.spline_path.CornerError: path: a corner at waypoint 2 (s = 1): q1' jumps from 1 to -1 (a time-optimal path must be C1; pass a spline through the waypoints, or blend=max_deviation to blend the corners of a piecewise-linear path)
     """
 
 
@@ -118,7 +120,7 @@ def _from_trajectory(tr, samples=None):
     return SplinePath(cs.x, _ascending(cs.c))
 
 
-def as_path(path):
+def as_path(path, blend=None):
     """A :class:`SplinePath` from a SplinePath, a scipy ``CubicSpline``/``PPoly`` (degree <= 3,
     coefficients read) or a :class:`~robodyn.trajectory.Trajectory`; checked: finite, C1 (a corner
     raises :class:`CornerError` naming the waypoint), not of zero length.
@@ -128,7 +130,10 @@ def as_path(path):
     >>> rt.as_path(make_interp_spline([0, 0.5, 1], [[0.0], [1.0], [0.0]], k=1))
     Traceback (most recent call last):
     ...
-    robodyn.trajectory.spline_path.CornerError: path: a corner at waypoint 2 (s = 0.5): q1' jumps from 2 to -2 (a time-optimal path must be C1; pass a spline through the waypoints)
+    robodyn.trajectory.spline_path.CornerError: path: a corner at waypoint 2 (s = 0.5): q1' jumps from 2 to -2 (a time-optimal path must be C1; pass a spline through the waypoints, or blend=max_deviation to blend the corners of a piecewise-linear path)
+
+    ``blend``: blend the corners of a piecewise-linear path (polyline through waypoints) within
+    this joint-space distance of each corner, see :func:`blended_path`.
     """
     from scipy.interpolate import BSpline, PPoly
 
@@ -150,8 +155,82 @@ def as_path(path):
     else:
         raise ShapeError(f"path: expected a SplinePath (rd.trajectory.spline_path), a scipy CubicSpline/PPoly or a "
                          f"Trajectory, got {type(path).__name__}")
+    if blend is not None:
+        try:
+            _check(p)
+        except CornerError:
+            if np.abs(p.coef[:, :, 2:]).max() > 0:
+                raise CornerError("path: blend= blends the corners of a piecewise-linear path (straight segments "
+                                  "between waypoints); this path is curved between its corners") from None
+            return blended_path(np.vstack([p.coef[:, :, 0], p(p.breaks[-1])[None]]), blend)
     _check(p)
     return p
+
+
+def _unit_segments(w):
+    """the waypoints without repeats, each segment's unit direction (m-1, n) and length (m-1,)"""
+    keep = np.concatenate([[True], np.linalg.norm(np.diff(w, axis=0), axis=1) > 1e-12])
+    w = w[keep]
+    if len(w) < 2:
+        raise RangeError("path: it has zero length (every waypoint is the same); there is nothing to time")
+    d = np.diff(w, axis=0)
+    length = np.linalg.norm(d, axis=1)
+    return w, d / length[:, None], length
+
+
+def blended_path(waypoints, max_deviation):
+    """Straight lines in joint space between ``waypoints`` ((m, n)) with a parabolic blend at
+    each corner that stays within ``max_deviation`` (joint-space distance, rad or m) of it: the
+    path of Kunz & Stilman, "Time-optimal trajectory generation for path following with bounded
+    acceleration and velocity", RSS 2012, with parabolic instead of circular blends (a parabola is
+    a piece of the cubic path, so the parameterisation stays in Rust).
+
+    At the corner q_i between unit directions y_in and y_out the blend starts l before q_i along
+    the incoming line and ends l after it along the outgoing one:
+    q(σ) = q_i - l y_in + y_in σ + (y_out - y_in) σ² / (4 l), σ in [0, 2 l], tangent to both
+    lines (C1; q'' jumps at its ends). Its point nearest the corner is at σ = l, at the distance
+    l |y_out - y_in| / 4 from it, so l = min(4 δ / |y_out - y_in|, half of each neighbouring
+    segment) (Kunz & Stilman's limit, so blends never overlap). The path parameter s is the
+    length along the lines (2 l across a blend); s in [0, total].
+
+    >>> import numpy as np, robodyn.trajectory as rt
+    >>> p = rt.blended_path([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]], 0.05)
+    >>> q = p(np.linspace(*p.domain, 2001))
+    >>> round(float(np.linalg.norm(q - [1.0, 0.0], axis=1).min()), 6)   # the corner is missed by δ
+    0.05
+    >>> p(p.domain[1]).round(12).tolist()
+    [1.0, 1.0]
+    """
+    w = np.asarray(waypoints, dtype=float)
+    if w.ndim != 2 or w.shape[0] < 2:
+        raise ShapeError(f"blended_path: waypoints must have shape (m, n) with m >= 2, got {np.shape(waypoints)}")
+    if not np.all(np.isfinite(w)):
+        k = int(np.flatnonzero(~np.isfinite(w.ravel()))[0])
+        raise NonFiniteError(f"blended_path: waypoint {k // w.shape[1] + 1}, q{k % w.shape[1] + 1} is {w.ravel()[k]} (values must be finite)")
+    d = float(max_deviation) if np.ndim(max_deviation) == 0 else np.nan
+    if not (np.isfinite(d) and d > 0):
+        raise RangeError(f"blended_path: max_deviation must be a finite distance > 0, got {max_deviation!r}")
+    w, y, length = _unit_segments(w)
+    m, n = len(w), w.shape[1]
+    # each corner's blend half-length l (0: collinear, no blend)
+    half = np.zeros(m)
+    for i in range(1, m - 1):
+        turn = np.linalg.norm(y[i] - y[i - 1])
+        if turn > 1e-12:
+            half[i] = min(4.0 * d / turn, length[i - 1] / 2, length[i] / 2)
+    pieces = []  # (length, q at start, q' at start, q''/2)
+    for i in range(m - 1):
+        if i > 0 and half[i] > 0:
+            l = half[i]
+            pieces.append((2 * l, w[i] - l * y[i - 1], y[i - 1], (y[i] - y[i - 1]) / (4 * l)))
+        a, b = w[i] + half[i] * y[i], length[i] - half[i] - half[i + 1]
+        if b > 1e-12 * length[i]:
+            pieces.append((b, a, y[i], np.zeros(n)))
+    breaks = np.concatenate([[0.0], np.cumsum([p[0] for p in pieces])])
+    coef = np.zeros((len(pieces), n, 4))
+    for k, (_, q0, d1, d2) in enumerate(pieces):
+        coef[k, :, 0], coef[k, :, 1], coef[k, :, 2] = q0, d1, d2
+    return SplinePath(breaks, coef, waypoints=w)
 
 
 def _check(p):
@@ -174,7 +253,8 @@ def _check(p):
             what = (f"q{j + 1}' jumps from {left_d[k, j]:.6g} to {c[k + 1, j, 1]:.6g}" if jd.max() > 1e-6 * scale_d
                     else f"q{j + 1} jumps from {left_q[k, j]:.6g} to {c[k + 1, j, 0]:.6g}")
             raise CornerError(f"path: a corner at waypoint {k + 2} (s = {p.breaks[k + 1]:.6g}): {what} "
-                              f"(a time-optimal path must be C1; pass a spline through the waypoints)")
+                              f"(a time-optimal path must be C1; pass a spline through the waypoints, or "
+                              f"blend=max_deviation to blend the corners of a piecewise-linear path)")
     # zero length: every joint constant (q' = 0 everywhere)
     if np.abs(c[:, :, 1:]).max() == 0.0:
         raise RangeError("path: it has zero length (every joint stays where it is); there is nothing to time")

@@ -2,7 +2,9 @@
 time-optimal path parameterisation by reachability analysis (TOPP-RA), in Rust.
 
 ``time_optimal(path, robot=None, vlim=None, alim=None, tau_limits=None, gridpoints=None,
-scheme="interpolation", sd_start=0, sd_end=0)`` returns a :class:`TimeOptimalTrajectory`.
+scheme="interpolation", sd_start=0, sd_end=0, *, tool_speed=None, tool=None, constraints=None,
+blend=None)`` returns a :class:`TimeOptimalTrajectory`; :class:`PathConstraint` is a user limit
+a(s) s_ddot + b(s) s_dot^2 + c(s) in [lo, hi].
 
 Pham & Pham, "A new approach to time-optimal path parameterization based on reachability
 analysis", IEEE T-RO 34(3), 2018 (the ``toppra`` package); the torque limits use the robot's own
@@ -18,16 +20,14 @@ RNEA (three calls per gridpoint), friction included.
 from __future__ import annotations
 
 import re
-from typing import NamedTuple
-
 import numpy as np
 
 from .. import _core
 from ..errors import NonFiniteError, RangeError, ShapeError
 from . import _checks
 from ._laws import Law
-from .core import Trajectory
-from .spline_path import SplinePath, as_path, spline_path
+from .core import LimitViolation, Trajectory
+from .spline_path import SplinePath, as_path, blended_path, spline_path
 
 #: the default smallest number of gridpoints
 MIN_GRIDPOINTS = 100
@@ -52,6 +52,93 @@ class InfeasiblePathError(RangeError):
     def __init__(self, msg, s=None, joint=None, needed=None, limit=None):
         super().__init__(msg)
         self.s, self.joint, self.needed, self.limit = s, joint, needed, limit
+
+
+class PathConstraint:
+    """A user limit of the second-order form a(s) s_ddot + b(s) s_dot^2 + c(s) in [lo, hi]
+    (Pham & Pham 2018, eq. 3), m rows at once, solved in the same Rust LPs as the joint limits.
+
+    ``a``, ``b``, ``c``: each a callable of s giving m values (called once per gridpoint), an
+    array (N+1, m) of values at the gridpoints, or a constant (scalar or (m,)). ``lo``/``hi``:
+    the same kinds; an infinite bound drops that side (default: -inf, +inf). Between gridpoints
+    the dense check interpolates the values linearly.
+
+    The joint acceleration of q1 + q2 kept within 1 rad/s^2, on the path p:
+
+    >>> import numpy as np, robodyn.trajectory as rt
+    >>> p = rt.spline_path([[0.0, 0.0], [1.0, 0.5]])
+    >>> both = rt.PathConstraint(lambda s: p(s, 1).sum(), lambda s: p(s, 2).sum(), 0.0, -1.0, 1.0)
+    >>> tr = rt.time_optimal(p, constraints=[both], gridpoints=1000)
+    >>> round(tr.duration, 3)                     # 1.5 rad at 1 rad/s^2 from rest to rest: 2 sqrt(1.5)
+    2.449
+    """
+
+    def __init__(self, a, b, c, lo=-np.inf, hi=np.inf):
+        self.parts = {"a": a, "b": b, "c": c, "lo": lo, "hi": hi}
+
+    def at(self, grid):
+        """the five (len(grid), m) arrays a, b, c, lo, hi at the path parameters ``grid``"""
+        out = {}
+        for name, v in self.parts.items():
+            if callable(v):
+                rows = [np.atleast_1d(np.asarray(v(float(s)), dtype=float)) for s in grid]
+                if len({r.shape for r in rows}) != 1 or rows[0].ndim != 1:
+                    raise ShapeError(f"PathConstraint {name}: the callable must give the same number of values at every s")
+                out[name] = np.stack(rows)
+            else:
+                out[name] = np.atleast_1d(np.asarray(v, dtype=float))
+        m = max(a.shape[-1] for a in out.values())
+        for name, a in out.items():
+            if a.ndim == 1 and a.shape in ((1,), (m,)):
+                a = np.broadcast_to(a, (len(grid), m))
+            elif a.shape == (len(grid), 1):
+                a = np.broadcast_to(a, (len(grid), m))
+            if a.shape != (len(grid), m):
+                raise ShapeError(f"PathConstraint {name}: expected a callable, a scalar, ({m},) or one row per "
+                                 f"gridpoint ({len(grid)}, {m}), got shape {a.shape}")
+            finite = np.isfinite(a) if name in "abc" else ~np.isnan(a)
+            if not np.all(finite):
+                k = int(np.flatnonzero(~finite.ravel())[0])
+                raise NonFiniteError(f"PathConstraint {name}: row {k % m + 1} at gridpoint {k // m + 1} is "
+                                     f"{a.ravel()[k]} (values must be finite; lo/hi may be infinite)")
+            out[name] = np.ascontiguousarray(a)
+        bad = np.argwhere(out["lo"] > out["hi"])
+        if len(bad):
+            i, k = bad[0]
+            raise RangeError(f"PathConstraint: expected lo <= hi, got [{out['lo'][i, k]:g}, {out['hi'][i, k]:g}] "
+                             f"for row {k + 1} at gridpoint {i + 1}")
+        return tuple(out[k] for k in ("a", "b", "c", "lo", "hi"))
+
+    def __repr__(self):
+        return "PathConstraint(a, b, c, lo, hi)"
+
+
+def _constraint_rows(constraints, grid):
+    """every PathConstraint at the grid, stacked along the rows: (a, b, c, lo, hi) or None"""
+    if constraints is None:
+        return None
+    items = [constraints] if isinstance(constraints, PathConstraint) else list(constraints)
+    if not items:
+        return None
+    for c in items:
+        if not isinstance(c, PathConstraint):
+            raise ShapeError(f"constraints: expected PathConstraint objects, got {type(c).__name__}")
+    parts = [c.at(grid) for c in items]
+    return tuple(np.ascontiguousarray(np.hstack([p[k] for p in parts])) for k in range(5))
+
+
+def _tool_point(tool):
+    """the tool point (3,) in the robot's tool frame: None (its origin), a 3-vector or a 4x4 pose"""
+    if tool is None:
+        return np.zeros(3)
+    a = np.asarray(getattr(tool, "A", tool), dtype=float)
+    if a.shape == (4, 4):
+        a = a[:3, 3]
+    if a.shape != (3,):
+        raise ShapeError(f"tool: expected a point (3,) [m] in the robot's tool frame or a pose (4, 4), got shape {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise NonFiniteError(f"tool: the point must be finite, got {a.tolist()}")
+    return np.ascontiguousarray(a)
 
 
 def _bounds(name, value, n, straddle):
@@ -88,10 +175,11 @@ def _grid(path, gridpoints):
 _INFEASIBLE = re.compile(r"infeasible at s = ([-\d.e+]+): joint q(\d+) needs ([-\d.e+]+) .*\[([-\d.e+inf]+), ([-\d.e+inf]+)\]")
 
 
-def _solve(path, robot, lims, grid, scheme, sd_start, sd_end, friction):
+def _solve(path, robot, lims, grid, scheme, sd_start, sd_end, friction, extra):
     try:
         return _core._time_optimal(path.breaks, path.coef, path.n, grid, lims[0], lims[1], lims[2], robot, scheme,
-                                   float(sd_start), float(sd_end), friction)
+                                   float(sd_start), float(sd_end), friction, tool_speed=extra["tool_speed"],
+                                   tool_point=extra["tool"], constraints=extra["rows"])
     except RangeError as e:
         msg = str(e)
         if "infeasible at s" not in msg and "cannot be followed" not in msg:
@@ -120,8 +208,10 @@ class TimeOptimalTrajectory(Trajectory):
     (np.float64(0.0), True, True)
     """
 
-    def __init__(self, path, sol, robot, limits, t=None, friction=True):
+    def __init__(self, path, sol, robot, limits, t=None, friction=True, extra=None):
         self.path, self.solution, self.robot, self.limits, self.friction = path, sol, robot, limits, friction
+        #: the tool-speed limit, the tool point and the user constraint rows at the grid
+        self.extra = extra or {"tool_speed": None, "tool": None, "rows": None}
         super().__init__([_Stub(float(sol["t"][-1]))] * path.n, float(sol["t"][-1]), t, name="time_optimal", jerk=False)
         self.info = {"gridpoints": len(sol["grid"]), "rounds": sol["rounds"], "worst_excess": sol["worst"],
                      "seconds": dict(zip(("dynamics", "lps", "check"), sol["seconds"]))}
@@ -161,30 +251,48 @@ class TimeOptimalTrajectory(Trajectory):
         return self.robot.inverse_dynamics(self.q, self.qd, self.qdd, friction=self.friction)
 
     def resample(self, t):
-        new = TimeOptimalTrajectory(self.path, self.solution, self.robot, self.limits, t, self.friction)
+        new = TimeOptimalTrajectory(self.path, self.solution, self.robot, self.limits, t, self.friction, self.extra)
         new.info = dict(self.info)
         return new
 
+    def tool_speed(self, t=None):
+        """the linear speed [m/s] of the tool point (``tool=``, default the robot's tool) at ``t``
+        (default ``self.t``)"""
+        if self.robot is None:
+            raise RangeError("tool_speed: the trajectory has no robot")
+        t = self.t if t is None else np.atleast_1d(np.asarray(t, dtype=float))
+        _, _, _, q, qd, _ = self._sample(t)
+        return _tool_speeds(self.robot, q, qd, self.extra["tool"])
+
     def check_limits(self, *, rate=1000.0, tol=1e-6):
         """The limits exceeded by more than ``tol`` (relative to the limit) when the trajectory is
-        sampled at ``rate`` Hz: a list of :class:`TorqueOrRateViolation` (empty when all hold)."""
+        sampled at ``rate`` Hz: a list of :class:`PathLimitViolation` (empty when all hold): joint
+        velocity, acceleration and torque (friction included), the tool speed and the user
+        constraints (their values interpolated linearly between gridpoints)."""
         t = _checks.sample_times(self.duration, rate) if self.duration > 0 else np.zeros(1)
-        _, _, _, q, qd, qdd = self._sample(t)
+        s, sd, sdd, q, qd, qdd = self._sample(t)
+        checks = []  # (quantity, values (T, k), lower (T, k), upper (T, k))
+        for key, lim, v in zip(("qd", "qdd", "tau"), self.limits, (qd, qdd, None)):
+            if lim is not None:
+                v = self.robot.inverse_dynamics(q, qd, qdd, friction=self.friction) if v is None else v
+                checks.append((key, v, np.broadcast_to(lim[0], v.shape), np.broadcast_to(lim[1], v.shape)))
+        if self.extra["tool_speed"] is not None:
+            v = _tool_speeds(self.robot, q, qd, self.extra["tool"])[:, None]
+            checks.append(("v_tool", v, np.full_like(v, -np.inf), np.full_like(v, self.extra["tool_speed"])))
+        if self.extra["rows"] is not None:
+            a, b, c, lo, hi = (np.column_stack([np.interp(s, self.s, col) for col in r.T]) for r in self.extra["rows"])
+            checks.append(("constraint", a * sdd[:, None] + b * (sd ** 2)[:, None] + c, lo, hi))
         found = []
-        vals = {"qd": qd, "qdd": qdd}
-        if self.limits[2] is not None:
-            vals["tau"] = self.robot.inverse_dynamics(q, qd, qdd, friction=self.friction)
-        for key, lim in zip(("qd", "qdd", "tau"), self.limits):
-            if lim is None:
-                continue
-            v = vals[key]
-            scale = np.maximum(np.abs(lim[0]), np.abs(lim[1]))
-            over = np.maximum(v - lim[1], lim[0] - v) / scale
-            for j in range(self.n):
+        for key, v, lo, hi in checks:
+            with np.errstate(invalid="ignore"):
+                scale = np.where(np.isfinite(lo), np.abs(lo), 0.0)
+                scale = np.maximum(scale, np.where(np.isfinite(hi), np.abs(hi), 0.0))
+                over = np.maximum(v - hi, lo - v) / np.where(scale > 0, scale, 1.0)
+            for j in range(v.shape[1]):
                 k = int(np.argmax(over[:, j]))
                 if over[k, j] > tol:
-                    side = 1 if v[k, j] > lim[1][j] else 0
-                    found.append(PathLimitViolation(key, j, float(t[k]), float(v[k, j]), float(lim[side][j])))
+                    lim = hi[k, j] if v[k, j] > hi[k, j] else lo[k, j]
+                    found.append(PathLimitViolation(key, j, float(t[k]), float(v[k, j]), float(lim)))
         return found
 
     def plot_phase(self, path=None, ax=None):
@@ -218,21 +326,34 @@ class TimeOptimalTrajectory(Trajectory):
         return f"TimeOptimalTrajectory(n={self.n}, duration={self.duration:.6g} s, gridpoints={len(self.s)}, samples={len(self.t)})"
 
 
-class PathLimitViolation(NamedTuple):
-    """One exceeded limit: ``quantity`` 'qd', 'qdd' or 'tau', ``joint`` 0-based."""
+class PathLimitViolation(LimitViolation):
+    """One exceeded limit of a time-optimal motion: a :class:`~robodyn.trajectory.LimitViolation`
+    with a signed ``value`` and the side's ``limit``; ``quantity`` 'qd', 'qdd', 'tau', 'v_tool'
+    (``joint`` 0) or 'constraint' (``joint``: the constraint's 0-based index).
 
-    quantity: str
-    joint: int
-    time: float
-    value: float
-    limit: float
+    >>> str(PathLimitViolation("tau", 1, 0.25, -31.0, -30.0))
+    'tau2 = -31 exceeds its lower limit -30 at t = 0.25 s'
+    """
+
+    __slots__ = ()
 
     def __str__(self):
-        return f"{self.quantity}{self.joint + 1} = {self.value:.6g} exceeds its limit {self.limit:.6g} at t = {self.time:.6g} s"
+        return self.sided()
+
+
+def _tool_speeds(robot, q, qd, point):
+    """|v| of the tool point at each row of q, qd (T, n): J_v qd + (J_w qd) x (R p)"""
+    jac = robot.jacobian(q)
+    v = np.einsum("tij,tj->ti", jac[:, :3], qd)
+    if point is not None and np.any(point):
+        w = np.einsum("tij,tj->ti", jac[:, 3:], qd)
+        v = v + np.cross(w, robot.fk(q)[:, :3, :3] @ point)
+    return np.linalg.norm(v, axis=1)
 
 
 def time_optimal(path, robot=None, vlim=None, alim=None, tau_limits=None, gridpoints=None, scheme="interpolation",
-                 sd_start=0.0, sd_end=0.0, *, friction=True, dt=None):
+                 sd_start=0.0, sd_end=0.0, *, tool_speed=None, tool=None, constraints=None, blend=None, friction=True,
+                 dt=None):
     """The time-optimal motion along ``path`` (TOPP-RA).
 
     ``path``: a :func:`spline_path`, a scipy ``CubicSpline``/``PPoly``, a ``Trajectory`` or
@@ -242,6 +363,15 @@ def time_optimal(path, robot=None, vlim=None, alim=None, tau_limits=None, gridpo
     (default 100; the path's breakpoints are always included) or the grid itself. ``scheme``:
     'interpolation' (first-order, tighter) or 'collocation'. ``sd_start``/``sd_end``: path speeds
     at the ends. ``dt``: the sample period of ``.t`` (default 201 samples).
+
+    ``tool_speed``: the largest linear speed [m/s] of the tool point ``tool`` (a point (3,) in the
+    robot's tool frame or a pose (4, 4); default the tool's origin), |J_v(q) q'(s)| s_dot <= v_max
+    (needs ``robot``). ``constraints``: :class:`PathConstraint` objects (a list or one), user
+    limits a(s) s_ddot + b(s) s_dot^2 + c(s) in [lo, hi]. ``blend``: with waypoints (or a
+    piecewise-linear path), straight lines with a parabolic blend within this joint-space distance
+    of each corner (:func:`blended_path`, Kunz & Stilman 2012) instead of the spline through them.
+    Friction (``friction=True``, the robot's viscous and Coulomb terms) is exact: Coulomb signed by
+    the direction of motion, viscous F_v q' s_dot through tangents at the solution.
 
     Between gridpoints every limit is checked densely and, where one is exceeded by more than
     1e-6 relative, tightened locally and solved again.
@@ -254,26 +384,31 @@ def time_optimal(path, robot=None, vlim=None, alim=None, tau_limits=None, gridpo
     ([], True)
     """
     if isinstance(path, (list, tuple, np.ndarray)):
-        path = spline_path(path)
-    p = as_path(path)
+        path = spline_path(path) if blend is None else blended_path(path, blend)
+    p = as_path(path, blend=blend)
     n = p.n
     if robot is not None and robot.n != n:
         raise ShapeError(f"time_optimal: the path has {n} joints, the robot {robot.n}")
     lims = (_bounds("vlim", vlim, n, True), _bounds("alim", alim, n, True), _bounds("tau_limits", tau_limits, n, False))
-    if all(x is None for x in lims):
-        raise RangeError("time_optimal: give at least one of vlim, alim, tau_limits")
+    if tool_speed is not None:
+        tool_speed = float(_checks.positive("tool_speed", tool_speed)[0])
+    if all(x is None for x in lims) and tool_speed is None and constraints is None:
+        raise RangeError("time_optimal: give at least one of vlim, alim, tau_limits, tool_speed, constraints")
     if lims[2] is not None and robot is None:
         raise RangeError("time_optimal: tau_limits need the robot (robot=...)")
+    if tool_speed is not None and robot is None:
+        raise RangeError("time_optimal: tool_speed needs the robot (robot=...)")
     for name, v in (("sd_start", sd_start), ("sd_end", sd_end)):
         if not np.isfinite(v) or v < 0:
             raise RangeError(f"time_optimal: {name} must be a finite path speed >= 0, got {v}")
     grid = _grid(p, gridpoints)
-    sol = _solve(p, robot, lims, grid, scheme, sd_start, sd_end, friction)
-    tr = TimeOptimalTrajectory(p, sol, robot, lims, None, friction)
+    extra = {"tool_speed": tool_speed, "tool": _tool_point(tool), "rows": _constraint_rows(constraints, grid)}
+    sol = _solve(p, robot, lims, grid, scheme, sd_start, sd_end, friction, extra)
+    tr = TimeOptimalTrajectory(p, sol, robot, lims, None, friction, extra)
     if dt is not None:
         tr = tr.resample(_checks.sample_times(tr.duration, 1.0 / float(_checks.positive("dt", dt)[0])))
     return tr
 
 
-__all__ = ["time_optimal", "TimeOptimalTrajectory", "InfeasiblePathError", "PathLimitViolation", "spline_path",
-           "SplinePath", "as_path"]
+__all__ = ["time_optimal", "TimeOptimalTrajectory", "InfeasiblePathError", "PathLimitViolation", "PathConstraint",
+           "spline_path", "blended_path", "SplinePath", "as_path"]
