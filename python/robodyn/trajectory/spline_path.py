@@ -149,7 +149,7 @@ def as_path(path, blend=None):
         pps = [PPoly.from_spline(BSpline(path.t, c[:, j], path.k)) for j in range(c.shape[1])]
         x, cc = pps[0].x, np.stack([q.c for q in pps], axis=-1)
         keep = np.flatnonzero(np.diff(x) > 0)  # the knots of a B-spline repeat at its ends
-        p = as_path(PPoly(cc[:, keep], np.append(x[keep], x[keep[-1] + 1])))
+        return as_path(PPoly(cc[:, keep], np.append(x[keep], x[keep[-1] + 1])), blend=blend)
     elif isinstance(path, Trajectory):
         p = _from_trajectory(path)
     else:

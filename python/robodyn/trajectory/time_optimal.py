@@ -248,7 +248,21 @@ class TimeOptimalTrajectory(Trajectory):
         """joint torques at ``t`` from the robot's inverse dynamics (None without a robot)"""
         if self.robot is None:
             return None
-        return self.robot.inverse_dynamics(self.q, self.qd, self.qdd, friction=self.friction)
+        s, sd, _ = self.timing(self.t)
+        shape = self.q.shape
+        return self._torques(s, sd, self.q.reshape(-1, self.n), self.qd.reshape(-1, self.n),
+                             self.qdd.reshape(-1, self.n)).reshape(shape)
+
+    def _torques(self, s, sd, q, qd, qdd):
+        """inverse dynamics along the path; at rest (s_dot = 0) Coulomb friction is that of the
+        motion about to start or just ended (signed by q'(s)), as in the parameterisation"""
+        if not self.friction:
+            return self.robot.inverse_dynamics(q, qd, qdd, friction=False)
+        rest = np.asarray(sd) == 0
+        if np.any(rest):
+            qd = qd.copy()
+            qd[rest] = self.path(np.asarray(s)[rest], 1) * 1e-200
+        return self.robot.inverse_dynamics(q, qd, qdd, friction=True)
 
     def resample(self, t):
         new = TimeOptimalTrajectory(self.path, self.solution, self.robot, self.limits, t, self.friction, self.extra)
@@ -274,7 +288,7 @@ class TimeOptimalTrajectory(Trajectory):
         checks = []  # (quantity, values (T, k), lower (T, k), upper (T, k))
         for key, lim, v in zip(("qd", "qdd", "tau"), self.limits, (qd, qdd, None)):
             if lim is not None:
-                v = self.robot.inverse_dynamics(q, qd, qdd, friction=self.friction) if v is None else v
+                v = self._torques(s, sd, q, qd, qdd) if v is None else v
                 checks.append((key, v, np.broadcast_to(lim[0], v.shape), np.broadcast_to(lim[1], v.shape)))
         if self.extra["tool_speed"] is not None:
             v = _tool_speeds(self.robot, q, qd, self.extra["tool"])[:, None]

@@ -517,6 +517,9 @@ fn lerp(v0: f64, v1: f64, theta: f64) -> f64 {
     }
 }
 
+/// the joint velocity per unit q' that stands for rest (signs Coulomb friction, nothing else)
+const AT_REST: f64 = 1e-200;
+
 /// the columns of one dense-check sample: qd, qdd, tau (n each), the tool speed, the user rows
 fn check_width(n: usize, lim: &Limits) -> usize {
     3 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m)
@@ -562,7 +565,12 @@ fn interval_excess(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>
             row[3 * n] = (tool_rate(rb.model, rb.data, q, dq, &ts.point) * sd - ts.vmax) / ts.vmax;
         }
         if let (Some(t), Some(rb)) = (&lim.tau, robot.as_deref_mut()) {
-            // the true torque, friction included (dq is free again: it holds tau)
+            // the true torque, friction included (dq is free again: it holds tau); at rest
+            // (s_dot = 0) Coulomb friction is that of the motion about to start or just ended,
+            // signed by q' as in the LP rows: qd a vanishing multiple of q'
+            if sd == 0.0 {
+                (0..n).for_each(|j| qd[j] = dq[j] * AT_REST);
+            }
             inverse_dynamics(rb.model, rb.data, q, qd, qdd, &rb.opts, None, dq);
             (0..n).for_each(|j| row[2 * n + j] = rel(dq[j], t.lo[j], t.hi[j]));
         }
