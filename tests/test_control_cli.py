@@ -45,4 +45,5 @@ def test_demo_section_writes_its_plots(tmp_path):
 
     files = d.run(tmp_path, sections=["control"], quiet=True)
     names = {f.name for f in files}
-    assert {"control_compare.png", "control_table.png", "control_computed_torque.png", "control_adaptive.png"} <= names
+    assert {"control_compare.png", "control_table.png", "control_computed_torque.png", "control_adaptive.png",
+            "control_time_optimal.png"} <= names

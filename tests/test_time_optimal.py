@@ -136,3 +136,19 @@ def test_bad_paths():
         rt.spline_path([[0.0]])
     with pytest.raises(rd.ShapeError, match="path"):
         rt.time_optimal("not a path", vlim=1.0)
+
+
+def test_demo_tracks_the_time_optimal_motion_at_its_torque_limits(tmp_path):
+    """the control demo's time-optimal run: computed torque follows the feedforward, which reaches
+    the torque limit of q1 and stays within all of them"""
+    from robodyn.demo import control
+
+    robot = rd.models.puma560()
+    start = robot.configs["qn"]
+    lines = []
+    control._time_optimal_run(rd, robot, start, start + np.array([0.6, -0.4, 0.5, 0.4, 0.5, 0.6]), 1.5, lines.append,
+                              tmp_path / "t.png")
+    assert (tmp_path / "t.png").stat().st_size > 20000
+    peaks = [float(v) for v in lines[0].split("per joint [")[1].rstrip("]").split(",")]
+    assert max(peaks) == pytest.approx(1.0, abs=1e-3) and max(peaks) < 1 + 1e-6
+    assert float(lines[0].split("max |e| ")[1].split(" rad")[0]) < 1e-3

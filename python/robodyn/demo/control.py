@@ -1,6 +1,7 @@
 """Demo section: the nine controllers of the course on the Puma 560, along one
-reference, with a payload the controllers do not know; the Slotine–Li two-link adaptive
-example; a comparison table and plots."""
+reference, with a payload the controllers do not know; computed torque tracking the
+time-optimal motion between the same two configurations (torques at their limits); the
+Slotine–Li two-link adaptive example; a comparison table and plots."""
 from __future__ import annotations
 
 import time
@@ -74,6 +75,49 @@ def _compare_plot(runs: dict, t_ref: float, path: Path) -> None:
     plt.close(fig)
 
 
+#: the Puma 560's torque limits for the time-optimal run [N m]: half its motors' peak torques
+TAU_LIMITS = 0.5 * np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])
+
+
+def _time_optimal_run(rd, robot, start, goal, quintic_time, say, path: Path) -> None:
+    """Computed torque along the time-optimal motion from start to goal (TOPP-RA under joint
+    speed 2 rad/s and TAU_LIMITS): the commanded torques against their limits over time."""
+    import matplotlib.pyplot as plt
+
+    from robodyn.control import catalogue
+
+    # the simulated arm has no friction, so neither has the parameterisation
+    tr = rd.trajectory.time_optimal([start, goal], robot, vlim=2.0, tau_limits=TAU_LIMITS, gridpoints=200, friction=False)
+    t_final = round(tr.duration + 0.25, 3)
+    res = rd.simulate(robot, catalogue.make("computed-torque", robot, goal, wn=10.0), tr, t_final, q0=start)
+    ff = tr.resample(res.t[res.t <= tr.duration])
+    ratio = np.abs(ff.tau) / TAU_LIMITS
+    say(f"Time-optimal (TOPP-RA, |qd| <= 2 rad/s, |tau| <= {np.round(TAU_LIMITS, 1).tolist()} N m): {tr.duration:.3f} s "
+        f"for the move the quintic takes {quintic_time:g} s; computed torque tracks it with max |e| "
+        f"{np.abs(res.error).max():.1e} rad, peak |tau| / limit per joint {np.round(ratio.max(axis=0), 3).tolist()}")
+    fig, axes = plt.subplots(2, 3, figsize=(12, 5.8), sharex=True, layout="constrained")
+    for j, ax in enumerate(axes.ravel()):
+        ax.axhspan(-TAU_LIMITS[j], TAU_LIMITS[j], color="C2", alpha=0.08)
+        for side in (-1, 1):
+            ax.axhline(side * TAU_LIMITS[j], color="C3", ls="--", lw=1.0, label="limit" if side > 0 else None)
+        ax.plot(res.t, res.tau[:, j], color="C0", lw=1.6, label="computed torque (commanded)")
+        ax.plot(ff.t, ff.tau[:, j], color="k", ls=":", lw=1.2, label="time-optimal feedforward")
+        ax.axvline(tr.duration, color="0.5", lw=0.7)
+        ax.set_title(f"q{j + 1}: peak {ratio[:, j].max():.0%} of its limit", fontsize=9)
+        ax.set_ylim(-1.25 * TAU_LIMITS[j], 1.25 * TAU_LIMITS[j])
+        ax.grid(alpha=0.3)
+        if j % 3 == 0:
+            ax.set_ylabel("tau [N m]")
+        if j >= 3:
+            ax.set_xlabel("t [s]")
+    axes[1, 0].legend(fontsize=7, loc="lower left")
+    binding = ", ".join(f"q{j + 1}" for j in np.flatnonzero(ratio.max(axis=0) > 0.999)) or "none"
+    fig.suptitle(f"Puma 560, computed torque along the time-optimal motion ({tr.duration:.3f} s; the quintic takes "
+                 f"{quintic_time:g} s): torques at their limits where they bind ({binding})")
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
 def section(outdir: Path, say) -> list[Path]:
     import matplotlib.pyplot as plt
 
@@ -122,6 +166,10 @@ def section(outdir: Path, say) -> list[Path]:
     p = outdir / "control_computed_torque.png"
     runs["computed-torque"][0].plot(p)
     plt.close("all")
+    files.append(p)
+    # computed torque along the time-optimal motion: the torques at their limits
+    p = outdir / "control_time_optimal.png"
+    _time_optimal_run(rd, robot, start, goal, T, say, p)
     files.append(p)
     # Slotine & Li Example 9.2
     arm = rd.control.slotine_li_arm()
