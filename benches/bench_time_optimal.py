@@ -8,6 +8,10 @@ gravity torque on the path, at least 30 % of the datasheet). Both run on the sam
 do the same work; the durations are compared, and robodyn's default (with the dense check) is
 timed too. Per gridpoint cost split: dynamics (the three RNEA calls), LPs, output.
 
+The case "v+a+user" adds a user second-order constraint (the weighted joint acceleration
+w . qdd in [-6, 6], w = (1, -1, 1, -1, 1, -1, 1)): robodyn's PathConstraint (rows built from the
+spline at the grid) against toppra's generic SecondOrderConstraint (a Python inv_dyn).
+
 Run: python benches/bench_time_optimal.py [--paths 5] [--quick]
 """
 import argparse
@@ -25,6 +29,37 @@ import robodyn as rd  # noqa: E402
 import robodyn.trajectory as rt  # noqa: E402
 from test_time_optimal_toppra import (AMAX, VMAX, binding_tau, panda_pair, random_waypoints,  # noqa: E402
                                       robodyn_duration, toppra_duration)
+
+#: the user constraint of the "v+a+user" case: w . qdd in [-USER_BOUND, USER_BOUND]
+WEIGHTS = np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
+USER_BOUND = 6.0
+
+
+def toppra_user(w, grid):
+    """toppra with joint v and a limits and its SecondOrderConstraint for w . qdd"""
+    import toppra
+    import toppra.algorithm as algo
+    import toppra.constraint as constraint
+
+    path = toppra.SplineInterpolator(np.linspace(0, 1, len(w)), w, bc_type="not-a-knot")
+    cons = [constraint.JointVelocityConstraint(np.column_stack([-VMAX, VMAX])),
+            constraint.JointAccelerationConstraint(np.column_stack([-AMAX, AMAX])),
+            constraint.SecondOrderConstraint(lambda q, qd, qdd: np.array([WEIGHTS @ qdd]),
+                                             lambda q: np.array([[1.0], [-1.0]]),
+                                             lambda q: np.array([USER_BOUND, USER_BOUND]), dof=7)]
+    sd = algo.TOPPRA(cons, path, gridpoints=grid, solver_wrapper="seidel").compute_parameterization(0, 0)[1]
+    return float(np.sum(2 * np.diff(grid) / (sd[:-1] + sd[1:])))
+
+
+def robodyn_user(w, grid, check=False):
+    """robodyn on the same problem: the user rows from the spline at the grid, then the LPs"""
+    p = rt.spline_path(w)
+    m = len(grid)
+    rows = (np.ascontiguousarray(p(grid, 1) @ WEIGHTS)[:, None], np.ascontiguousarray(p(grid, 2) @ WEIGHTS)[:, None],
+            np.zeros((m, 1)), np.full((m, 1), -USER_BOUND), np.full((m, 1), USER_BOUND))
+    sol = rd._core._time_optimal(p.breaks, p.coef, p.n, grid, np.stack([-VMAX, VMAX]), np.stack([-AMAX, AMAX]), None,
+                                 None, "interpolation", 0.0, 0.0, False, 4 if check else 0, constraints=rows)
+    return float(sol["t"][-1]), sol
 
 
 def best(f, reps):
@@ -49,23 +84,28 @@ def main():
     print(f"TOPP-RA on the Panda, {len(paths)} random 5-waypoint paths, best of {reps}; load: {os.getloadavg()[0]:.1f}")
     print(f"{'case':<10}{'N':>6}{'toppra ms':>11}{'robodyn ms':>12}{'ratio':>9}{'+check ms':>11}"
           f"{'max |dT|/T':>12}{'ns/gp dyn':>11}{'ns/gp LP':>10}{'ns/gp out':>11}")
-    for case in ("v+a", "v+a+tau"):
+    for case in ("v+a", "v+a+tau", "v+a+user"):
         for N in (100, 500, 1000):
             tp, tr_, tc, dts, split = [], [], [], [], np.zeros(3)
             for w in paths:
                 tau = binding_tau(robot, w) if case == "v+a+tau" else None
                 grid = np.linspace(0, 1, N)
-                t_peer, d_peer = best(lambda: toppra_duration(w, grid, VMAX, AMAX, tau, model, data), reps)
+                user = case == "v+a+user"
+                if user:
+                    t_peer, d_peer = best(lambda: toppra_user(w, grid), reps)
+                else:
+                    t_peer, d_peer = best(lambda: toppra_duration(w, grid, VMAX, AMAX, tau, model, data), reps)
                 # robodyn: the whole call from Python (spline coefficients in, timed trajectory out)
                 p = rt.spline_path(w)
 
                 def ours():
-                    d, sol = robodyn_duration(robot, w, grid, VMAX, AMAX, tau)
+                    d, sol = robodyn_user(w, grid) if user else robodyn_duration(robot, w, grid, VMAX, AMAX, tau)
                     tt = np.linspace(0, d, 64)
                     rd._core._time_optimal_sample(p.breaks, p.coef, p.n, sol["grid"], sol["x"], sol["u"], sol["t"], tt)
                     return d, sol
                 t_ours, (d_ours, sol) = best(ours, reps)
-                t_chk, _ = best(lambda: robodyn_duration(robot, w, grid, VMAX, AMAX, tau, check=True), reps)
+                t_chk, _ = best(lambda: robodyn_user(w, grid, True) if user else
+                                robodyn_duration(robot, w, grid, VMAX, AMAX, tau, check=True), reps)
                 tp.append(t_peer)
                 tr_.append(t_ours)
                 tc.append(t_chk)
