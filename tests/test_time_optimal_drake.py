@@ -82,7 +82,7 @@ def test_drakes_iiwa_cases(setup, case):
     # the LPs alone on Drake's grid give Drake's duration; the dense check may tighten a little
     sol = rd._core._time_optimal(p.breaks, p.coef, 7, grid, *(tr.limits), robot, "interpolation", float(ends[0]),
                                  float(ends[1]), False, 0, tool_speed=tr.extra["tool_speed"])
-    assert sol["t"][-1] == pytest.approx(want, rel=2e-4), case
+    assert sol["t"][-1] == pytest.approx(want, rel=1e-9), case  # the same LPs: equal to rounding
     assert want <= tr.duration <= want * (1 + 2e-3), case
     assert tr.check_limits() == []
     assert tr.sd[0] == pytest.approx(ends[0], abs=1e-12) and tr.sd[-1] == pytest.approx(ends[1], abs=1e-12)
