@@ -1,7 +1,7 @@
 //! Motion timing checked against closed forms: the trapezoid of one joint under v and a limits,
 //! the controllable sets holding the solution, torque limits of a pendulum.
 use super::path::CubicPath;
-use super::toppra::{auto_grid, time_optimal, Bounds, Limits, Options, Robot, Scheme};
+use super::toppra::{auto_grid, time_optimal, Bounds, Limits, Options, Robot, Scheme, UserRows};
 use crate::dynamics::options::DynOptions;
 use crate::math::{Se3, Vec3};
 use crate::model::dh::{model_from_dh, Convention, DhLink};
@@ -87,4 +87,42 @@ fn torque_limits_hold_and_infeasible_names_the_joint() {
     let weak = Limits { vel: None, acc: None, tau: Some(sym(5.0, 1)), ..Limits::default() };
     let e = time_optimal(&path, Some(&mut rb), &weak, &uniform(300), &Options::default()).unwrap_err().to_string();
     assert!(e.contains("joint q1") && e.contains("5") && e.contains("infeasible at s = "), "{e}");
+}
+
+#[test]
+fn user_rows_are_limits_of_the_second_order_form() {
+    // the row 1 u + 0 x + 0 in [-2, 2] on q = s is |qdd| <= 2: the triangle 2 sqrt(1 / 2)
+    let grid = uniform(2000);
+    let np = grid.len();
+    let user = UserRows { m: 1, a: vec![1.0; np], b: vec![0.0; np], c: vec![0.0; np], lo: vec![-2.0; np], hi: vec![2.0; np] };
+    let lim = Limits { user: Some(user), ..Limits::default() };
+    let sol = time_optimal(&line(1.0), None, &lim, &grid, &Options::default()).unwrap();
+    assert!((sol.duration() - trapezoid_time(1.0, 1e9, 2.0)).abs() < 2e-3, "{}", sol.duration());
+    // one-sided rows (hi = inf) drop that side; lo > hi is refused
+    let user = UserRows { m: 1, a: vec![0.0; np], b: vec![1.0; np], c: vec![0.0; np], lo: vec![f64::NEG_INFINITY; np], hi: vec![0.25; np] };
+    let lim = Limits { acc: Some(sym(2.0, 1)), user: Some(user), ..Limits::default() };
+    let sol = time_optimal(&line(1.0), None, &lim, &grid, &Options::default()).unwrap();
+    assert!((sol.duration() - trapezoid_time(1.0, 0.5, 2.0)).abs() < 2e-3, "{}", sol.duration());
+    let bad = UserRows { m: 1, a: vec![0.0; np], b: vec![1.0; np], c: vec![0.0; np], lo: vec![1.0; np], hi: vec![0.0; np] };
+    let e = time_optimal(&line(1.0), None, &Limits { user: Some(bad), ..Limits::default() }, &grid, &Options::default()).unwrap_err();
+    assert!(e.to_string().contains("lo <= hi"), "{e}");
+}
+
+#[test]
+fn viscous_friction_is_exact() {
+    // one joint about z (no gravity torque), I = 0.4, Fv = 2, Fc = 1.5, |tau| <= 6, 2 rad: the
+    // bang-bang closed form of two exponentials, 1.1384797 s (tests/test_time_optimal_constraints.py)
+    let mut l = DhLink::revolute(0.0, 0.0, 0.0, 0.0);
+    l.mass = 1.0;
+    l.inertia = crate::math::Mat3::from_diagonal(&Vec3::new(0.0, 0.0, 0.4));
+    l.viscous = 2.0;
+    l.coulomb = 1.5;
+    let model = model_from_dh("1R", &[l], Convention::Standard, Se3::identity(), Se3::identity()).unwrap();
+    let mut data = Data::new(&model);
+    let mut rb = Robot { model: &model, data: &mut data, opts: DynOptions::new(&model) };
+    let lim = Limits { tau: Some(sym(6.0, 1)), ..Limits::default() };
+    let sol = time_optimal(&line(2.0), Some(&mut rb), &lim, &uniform(4000), &Options::default()).unwrap();
+    let want = 1.138_479_701_972_293;
+    assert!(sol.duration() > want && sol.duration() < want * (1.0 + 1e-3), "{}", sol.duration());
+    assert!(sol.worst <= 1e-6, "{}", sol.worst);
 }
