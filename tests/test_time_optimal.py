@@ -121,6 +121,13 @@ def test_corner_is_refused_with_its_waypoint():
     (dict(vlim=1.0, gridpoints=1), rd.RangeError, "at least 2"),
     (dict(vlim=1.0, gridpoints=[0.0, 0.7, 0.5, 1.0]), rd.RangeError, "increasing"),
     (dict(vlim=1.0, sd_end=-1.0), rd.RangeError, "sd_end"),
+    (dict(vlim=1.0, sd_start=np.nan), rd.RangeError, "sd_start"),
+    (dict(vlim=1.0, gridpoints=np.inf), rd.RangeError, "whole number"),
+    (dict(vlim=1.0, gridpoints=2.5), rd.RangeError, "whole number"),
+    (dict(vlim=1.0, gridpoints="many"), rd.ShapeError, "gridpoints"),
+    (dict(vlim=1.0, gridpoints=[0.0, np.nan, 1.0]), rd.NonFiniteError, "gridpoints"),
+    (dict(vlim=1.0, gridpoints=[0.0, 0.5, 0.9]), rd.RangeError, "from s = 0 to s = 1"),
+    (dict(alim=[np.nan, 1.0]), rd.NonFiniteError, "alim"),
 ])
 def test_bad_limits(kw, exc, text):
     with pytest.raises(exc, match=text):

@@ -31,6 +31,8 @@ from .spline_path import SplinePath, as_path, blended_path, spline_path
 
 #: the default smallest number of gridpoints
 MIN_GRIDPOINTS = 100
+#: the largest number of gridpoints a count may ask for
+MAX_GRIDPOINTS = 10_000_000
 
 
 class InfeasiblePathError(RangeError):
@@ -162,10 +164,13 @@ def _bounds(name, value, n, straddle):
 
 def _grid(path, gridpoints):
     if gridpoints is None or np.ndim(gridpoints) == 0:
-        m = MIN_GRIDPOINTS if gridpoints is None else int(gridpoints)
-        if m < 2:
-            raise RangeError(f"gridpoints: expected at least 2, got {m}")
-        return _core._toppra_grid(path.breaks, m)
+        try:
+            m = MIN_GRIDPOINTS if gridpoints is None else float(gridpoints)
+        except (TypeError, ValueError):
+            raise ShapeError(f"gridpoints: expected a count or an array (N,) of path parameters, got {gridpoints!r}") from None
+        if not (np.isfinite(m) and m == int(m)) or not 2 <= m <= MAX_GRIDPOINTS:
+            raise RangeError(f"gridpoints: expected a whole number from 2 to {MAX_GRIDPOINTS}, got {gridpoints}")
+        return _core._toppra_grid(path.breaks, int(m))
     g = np.asarray(gridpoints, dtype=float)
     if g.ndim != 1:
         raise ShapeError(f"gridpoints: expected a count or an array (N,) of path parameters, got shape {g.shape}")
