@@ -118,7 +118,7 @@ def test_corner_is_refused_with_its_waypoint():
     (dict(), rd.RangeError, "at least one"),
     (dict(tau_limits=5.0), rd.RangeError, "need the robot"),
     (dict(vlim=1.0, scheme="magic"), rd.UnknownNameError, "scheme"),
-    (dict(vlim=1.0, gridpoints=1), rd.RangeError, "at least 2"),
+    (dict(vlim=1.0, gridpoints=1), rd.RangeError, "from 2 to"),
     (dict(vlim=1.0, gridpoints=[0.0, 0.7, 0.5, 1.0]), rd.RangeError, "increasing"),
     (dict(vlim=1.0, sd_end=-1.0), rd.RangeError, "sd_end"),
     (dict(vlim=1.0, sd_start=np.nan), rd.RangeError, "sd_start"),
