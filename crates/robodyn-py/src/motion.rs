@@ -36,7 +36,7 @@ fn user_rows(obj: Option<&Bound<'_, PyAny>>, np: usize) -> PyResult<Option<UserR
     }
     let names = ["constraint a", "constraint b", "constraint c", "constraint lo", "constraint hi"];
     let v: Vec<Vec<f64>> = parts.iter().zip(names).map(|(p, w)| values(p, w)).collect::<PyResult<_>>()?;
-    let m = if np > 0 { v[0].len() / np } else { 0 };
+    let m = v[0].len().checked_div(np).unwrap_or(0);
     let [a, b, c, lo, hi]: [Vec<f64>; 5] = v.try_into().expect("five arrays");
     Ok(Some(UserRows { m, a, b, c, lo, hi }))
 }
