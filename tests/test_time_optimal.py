@@ -118,9 +118,16 @@ def test_corner_is_refused_with_its_waypoint():
     (dict(), rd.RangeError, "at least one"),
     (dict(tau_limits=5.0), rd.RangeError, "need the robot"),
     (dict(vlim=1.0, scheme="magic"), rd.UnknownNameError, "scheme"),
-    (dict(vlim=1.0, gridpoints=1), rd.RangeError, "at least 2"),
+    (dict(vlim=1.0, gridpoints=1), rd.RangeError, "from 2 to"),
     (dict(vlim=1.0, gridpoints=[0.0, 0.7, 0.5, 1.0]), rd.RangeError, "increasing"),
     (dict(vlim=1.0, sd_end=-1.0), rd.RangeError, "sd_end"),
+    (dict(vlim=1.0, sd_start=np.nan), rd.RangeError, "sd_start"),
+    (dict(vlim=1.0, gridpoints=np.inf), rd.RangeError, "whole number"),
+    (dict(vlim=1.0, gridpoints=2.5), rd.RangeError, "whole number"),
+    (dict(vlim=1.0, gridpoints="many"), rd.ShapeError, "gridpoints"),
+    (dict(vlim=1.0, gridpoints=[0.0, np.nan, 1.0]), rd.NonFiniteError, "gridpoints"),
+    (dict(vlim=1.0, gridpoints=[0.0, 0.5, 0.9]), rd.RangeError, "from s = 0 to s = 1"),
+    (dict(alim=[np.nan, 1.0]), rd.NonFiniteError, "alim"),
 ])
 def test_bad_limits(kw, exc, text):
     with pytest.raises(exc, match=text):
@@ -136,3 +143,19 @@ def test_bad_paths():
         rt.spline_path([[0.0]])
     with pytest.raises(rd.ShapeError, match="path"):
         rt.time_optimal("not a path", vlim=1.0)
+
+
+def test_demo_tracks_the_time_optimal_motion_at_its_torque_limits(tmp_path):
+    """the control demo's time-optimal run: computed torque follows the feedforward, which reaches
+    the torque limit of q1 and stays within all of them"""
+    from robodyn.demo import control
+
+    robot = rd.models.puma560()
+    start = robot.configs["qn"]
+    lines = []
+    control._time_optimal_run(rd, robot, start, start + np.array([0.6, -0.4, 0.5, 0.4, 0.5, 0.6]), 1.5, lines.append,
+                              tmp_path / "t.png")
+    assert (tmp_path / "t.png").stat().st_size > 20000
+    peaks = [float(v) for v in lines[0].split("per joint [")[1].rstrip("]").split(",")]
+    assert max(peaks) == pytest.approx(1.0, abs=1e-3) and max(peaks) < 1 + 1e-6
+    assert float(lines[0].split("max |e| ")[1].split(" rad")[0]) < 1e-3
