@@ -60,6 +60,30 @@ def pinocchio_model(robot):
     return model
 
 
+def coal_geometry(robot, meshes=False):
+    """Pinocchio + coal on the same example-robot-data Panda file as ``robot`` (from
+    ``robodyn.collision.example_robot_data.load_panda(meshes)``), with robot's pairs and coal's GJK
+    tolerance at 1e-9 (at its default 1e-6 its cylinder distances are off by up to 2e-6 m);
+    meshes become their convex hulls, as ours. (model, data, geometry model, geometry data)"""
+    import pinocchio as pin
+    from robodyn.collision.example_robot_data import panda_description
+    d = panda_description()
+    urdf = str(d / "urdf" / ("panda.urdf" if meshes else "panda_collision.urdf"))
+    model = pin.buildModelFromUrdf(urdf)
+    geom = pin.buildGeomFromUrdf(model, urdf, pin.COLLISION, package_dirs=[str(d.parents[2])])
+    if meshes:
+        for go in [g for g in geom.geometryObjects if hasattr(g.geometry, "buildConvexRepresentation")]:
+            go.geometry.buildConvexRepresentation(False)
+            go.geometry = go.geometry.convex
+    idx = {o.name: i for i, o in enumerate(geom.geometryObjects)}
+    for a, b in robot.collision_pairs:
+        geom.addCollisionPair(pin.CollisionPair(idx[a], idx[b]))
+    gdata = pin.GeometryData(geom)
+    for k in range(len(gdata.distanceRequests)):
+        gdata.distanceRequests[k].gjk_tolerance = 1e-9
+    return model, pin.Data(model), geom, gdata
+
+
 def rtb_model(name):
     """The Robotics Toolbox DH model of the same arm, or None."""
     try:

@@ -22,38 +22,12 @@ import os
 import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import header  # noqa: E402  (CPU, SIMD level, load: every benchmark's first line)
-import robodyn as rd
-
-
-def panda_dir() -> Path:
-    for p in map(Path, sys.path):
-        d = p / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / "panda_description"
-        if d.is_dir():
-            return d
-    raise SystemExit("needs example-robot-data (pip install '.[bench]')")
-
-
-def pin_setup(robot, urdf, share, convex=False):
-    import pinocchio as pin
-    model = pin.buildModelFromUrdf(str(urdf))
-    geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(share)])
-    if convex:
-        for go in [g for g in geom.geometryObjects if hasattr(g.geometry, "buildConvexRepresentation")]:
-            go.geometry.buildConvexRepresentation(False)
-            go.geometry = go.geometry.convex
-    idx = {o.name: i for i, o in enumerate(geom.geometryObjects)}
-    for a, b in robot.collision_pairs:
-        geom.addCollisionPair(pin.CollisionPair(idx[a], idx[b]))
-    gdata = pin.GeometryData(geom)
-    for k in range(len(gdata.distanceRequests)):
-        gdata.distanceRequests[k].gjk_tolerance = 1e-9
-    return model, pin.Data(model), geom, gdata
+from _common import coal_geometry, header  # noqa: E402  (header: CPU, SIMD level, load)
+from robodyn.collision.example_robot_data import load_panda
 
 
 def per_call(f, qs, repeat):
@@ -96,22 +70,21 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
     print(header())
-    d = panda_dir()
-    share = d.parents[2]
     n_q, repeat, batch = (50, 3, 10_000) if a.quick else (200, a.repeat, 100_000)
     print(f"CPU: {os.cpu_count()} cores; load (uptime): {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     rng = np.random.default_rng(0)
-    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf")
+    robot = load_panda()
     qs = rng.uniform(-1, 1, (n_q, 9)) * 0.8
     qs[:, 7:] = 0.02
     free = [q for q in rng.uniform(-1, 1, (20 * n_q, 9)) * 0.8 if not robot.in_collision(np.r_[q[:7], 0.02, 0.02])][:n_q]
     free = [np.r_[q[:7], 0.02, 0.02] for q in free]
-    bench("panda_collision.urdf (spheres, cylinders)", robot, pin_setup(robot, d / "urdf/panda_collision.urdf", share), qs, free, repeat, batch)
+    bench("panda_collision.urdf (spheres, cylinders)", robot, coal_geometry(robot), qs, free, repeat, batch)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        hull = rd.Robot.from_urdf(d / "urdf/panda.urdf", srdf=d / "srdf/panda.srdf", package_dirs=[share])
+        hull = load_panda(meshes=True)
+        hull.collision
     free_h = [q for q in free if not hull.in_collision(q)] or free
-    bench("panda.urdf STL meshes as convex hulls", hull, pin_setup(hull, d / "urdf/panda.urdf", share, convex=True), qs, free_h, repeat, 0)
+    bench("panda.urdf STL meshes as convex hulls", hull, coal_geometry(hull, meshes=True), qs, free_h, repeat, 0)
 
 
 if __name__ == "__main__":

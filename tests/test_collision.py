@@ -13,39 +13,20 @@ import pytest
 
 import robodyn as rd
 from robodyn.collision import Box, Capsule, Cylinder, HalfSpace, Mesh, Scene, Sphere
+from robodyn.collision.example_robot_data import load_panda, panda_description
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benches"))
+from _common import coal_geometry  # noqa: E402  (Pinocchio + coal on the same model and pairs)
 
 
-def _panda_dir() -> Path:
-    """example-robot-data's panda_description folder (a test dependency)"""
-    for p in map(Path, sys.path):
-        d = p / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / "panda_description"
-        if d.is_dir():
-            return d
-    raise RuntimeError("example-robot-data is a test dependency (pip install '.[test]')")
-
-
-PANDA = _panda_dir()
+PANDA = panda_description()
 URDF_PRIM = PANDA / "urdf" / "panda_collision.urdf"
 URDF_MESH = PANDA / "urdf" / "panda.urdf"
-SRDF = PANDA / "srdf" / "panda.srdf"
-SHARE = PANDA.parents[2]  # package://example-robot-data/robots/... resolves here
 
 
-def _pin_setup(robot, urdf, convex=False):
+def _pin_setup(robot, meshes=False):
     """pin model, geometry model with robodyn's pairs, geometry data at GJK tolerance 1e-9"""
-    import pinocchio as pin
-    model = pin.buildModelFromUrdf(str(urdf))
-    geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(SHARE)])
-    if convex:
-        for go in [g for g in geom.geometryObjects if hasattr(g.geometry, "buildConvexRepresentation")]:
-            go.geometry.buildConvexRepresentation(False)
-            go.geometry = go.geometry.convex
-    idx = {o.name: i for i, o in enumerate(geom.geometryObjects)}
-    for a, b in robot.collision_pairs:
-        geom.addCollisionPair(pin.CollisionPair(idx[a], idx[b]))
-    gdata = pin.GeometryData(geom)
-    for k in range(len(gdata.distanceRequests)):
-        gdata.distanceRequests[k].gjk_tolerance = 1e-9
+    model, _, geom, gdata = coal_geometry(robot, meshes)
     return model, geom, gdata
 
 
@@ -61,12 +42,12 @@ def _coal(setup, q):
 
 @pytest.fixture(scope="module")
 def panda():
-    return rd.Robot.from_urdf(URDF_PRIM, srdf=SRDF)
+    return load_panda()
 
 
 @pytest.fixture(scope="module")
 def pin_prim(panda):
-    return _pin_setup(panda, URDF_PRIM)
+    return _pin_setup(panda)
 
 
 def _configs(k, seed=3, spread=1.0):
@@ -158,10 +139,10 @@ def _world_pose(robot, i, q):
 
 def test_convex_hulls_equal_coal():
     # panda.urdf's STL meshes as convex hulls (a HullWarning per file), coal on the same hulls
-    robot = rd.Robot.from_urdf(URDF_MESH, srdf=SRDF, package_dirs=[SHARE])
+    robot = load_panda(meshes=True)
     with pytest.warns(rd.collision.HullWarning):
         robot.collision
-    setup = _pin_setup(robot, URDF_MESH, convex=True)
+    setup = _pin_setup(robot, meshes=True)
     for q in _configs(3, seed=5):
         d, *_ = _coal(setup, q)
         r = robot.distances(q)
@@ -198,6 +179,13 @@ def test_closed_forms():
         (Sphere(0.1), np.eye(4), Sphere(0.2), rd.trans(0.2, 0, 0), -0.1),
         (Capsule(0.1, 0.4), np.eye(4), Box([0.2, 0.2, 0.2]), rd.trans(0.5, 0, 0), 0.3),
         (Cylinder(0.1, 0.4), np.eye(4), HalfSpace((0, 0, 1), -0.5), np.eye(4), 0.3),
+        # cylinders: side by side (their capsules' closed form holds: the witnesses are on the
+        # sides), end to end (it does not: capsules would touch, the cylinders are 0.2 apart),
+        # rim to rim (GJK), a cylinder's end face against a capsule
+        (Cylinder(0.1, 0.4), np.eye(4), Cylinder(0.1, 0.4), rd.trans(0.3, 0, 0.1), 0.1),
+        (Cylinder(0.1, 0.4), np.eye(4), Cylinder(0.1, 0.4), rd.trans(0, 0, 0.6), 0.2),
+        (Cylinder(0.1, 0.4), np.eye(4), Cylinder(0.1, 0.4), rd.trans(0.3, 0, 0.5), np.hypot(0.1, 0.1)),
+        (Cylinder(0.1, 0.4), np.eye(4), Capsule(0.05, 1.0), rd.trans(0, 0, 0.35) @ _rot(rd.roty(np.pi / 2)), 0.1),
     ]
     for sa, pa, sb, pb, want in cases:
         robot = _world_robot(sa, pa)
@@ -258,7 +246,7 @@ def test_in_collision_margin(panda):
 
 
 def test_pair_pruning_by_sampling():
-    robot = rd.Robot.from_urdf(URDF_PRIM, srdf=SRDF)
+    robot = load_panda()
     before = len(robot.collision_pairs)
     new = robot.collision.prune_sampled(samples=300, seed=0)
     assert len(robot.collision_pairs) == before - len(new) and len(new) > 0
@@ -305,5 +293,5 @@ def test_pickle_keeps_the_collision_model(panda):
     back = pickle.loads(pickle.dumps(panda))
     assert back.collision_pairs == panda.collision_pairs
     assert np.array_equal(back.distances(q).distance, panda.distances(q).distance)
-    lazy = pickle.loads(pickle.dumps(rd.Robot.from_urdf(URDF_PRIM, srdf=SRDF)))  # not yet read
+    lazy = pickle.loads(pickle.dumps(load_panda()))  # not yet read
     assert lazy.collision_pairs == panda.collision_pairs

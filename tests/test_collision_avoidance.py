@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import robodyn as rd
+from robodyn.collision.example_robot_data import load_panda
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
 from obstacle_avoidance import run  # noqa: E402
@@ -29,9 +30,7 @@ def test_avoidance_rejects_bad_parameters():
 
 
 def test_ik_with_obstacles_keeps_the_safety_distance():
-    from obstacle_avoidance import panda_dir
-    d = panda_dir()
-    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    robot = load_panda(tip_link="panda_hand")
     q0 = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])
     T = robot.fk(q0)
     T[:3, 3] += [0.2, 0, 0]
@@ -51,9 +50,7 @@ def test_ik_with_obstacles_keeps_the_safety_distance():
 
 def test_check_collisions_on_a_trajectory():
     import robodyn.trajectory as rt
-    from obstacle_avoidance import panda_dir
-    d = panda_dir()
-    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    robot = load_panda(tip_link="panda_hand")
     q0 = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])
     q1 = q0 + [0.0, 0.6, 0.0, 0.6, 0.0, 0.0, 0.0]
     traj = rt.jtraj(q0, q1, 2.0)

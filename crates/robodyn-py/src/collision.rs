@@ -2,13 +2,14 @@
 //! pairs) and its queries against a `_core.Model` (distances, the boolean check, the distance
 //! Jacobian), one configuration or a batch in parallel without the GIL. `robodyn.collision`
 //! (Python) builds it from URDF, shapes and scenes.
-use crate::convert::{self, as_array, array_data, read_pose};
+use crate::convert::{self, as_array, array_data, fast_q, new_raw, read_pose};
 use crate::errors::{self, err, guarded};
 use crate::PyModel;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use robodyn::collision::{compute_distances, distance_jacobian, in_collision, GeometryModel, GeometryObject, Shape, DISTANCE_LEN};
 use robodyn::math::{Se3, Vec3};
+use robodyn::{Data, Model};
 use std::cell::RefCell;
 use std::sync::Arc;
 
@@ -55,6 +56,24 @@ fn make_shape(kind: &str, params: &[f64], points: Option<&Bound<'_, PyAny>>) -> 
 }
 
 impl PyCollisionModel {
+    /// one configuration the fast way: this thread's Data (no allocation), q read in place, the
+    /// answer `f` writes into a new array of `dims` (a float for no dims); None when q needs the
+    /// general path (a batch, a list, values to check and report)
+    fn single<'py>(&self, py: Python<'py>, model: &PyModel, q: &Bound<'py, PyAny>, dims: &[usize], f: impl FnOnce(&Model, &mut Data, &GeometryModel, &[f64], &mut [f64]) -> robodyn::Result<()>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let mut lease = model.lease()?;
+        let (m, data) = lease.split();
+        let Some(qs) = fast_q(q, m, model.enforce()) else { return Ok(None) };
+        let g = self.checked(m)?;
+        if dims.is_empty() {
+            let mut o = [0.0];
+            f(m, data, &g, qs, &mut o).map_err(err)?;
+            return Ok(Some(o[0].into_pyobject(py)?.into_any()));
+        }
+        let (arr, o) = new_raw(py, dims)?;
+        f(m, data, &g, qs, o).map_err(err)?;
+        Ok(Some(arr))
+    }
+
     /// check that the objects' bodies exist in `model` (the robot may have been rebuilt)
     fn checked(&self, model: &robodyn::Model) -> PyResult<Arc<GeometryModel>> {
         let n = model.nv();
@@ -167,14 +186,16 @@ impl PyCollisionModel {
     /// every pair's [d, p_a (3), p_b (3), normal (3)] at q: (P, 10), a batch (N, P, 10)
     fn distances<'py>(&self, py: Python<'py>, model: &PyModel, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         guarded("distances", || {
+            let p = self.inner.pairs.len();
+            let one = |m: &Model, d: &mut Data, g: &GeometryModel, qs: &[f64], o: &mut [f64]| WORK.with_borrow_mut(|(poses, _)| compute_distances(m, d, g, qs, poses, o));
+            if let Some(r) = self.single(py, model, q, &[p, DISTANCE_LEN], one)? {
+                return Ok(r);
+            }
             let m = model.model()?;
             let g = self.checked(&m)?;
             let arr = as_array(q, "q")?;
             let qi = model.q_rows(&arr, "q", &m)?;
-            let p = g.pairs.len();
-            convert::run(py, &m, qi.rows, &[p, DISTANCE_LEN], None, &[Some(&qi)], |mm, d, k, o| {
-                WORK.with_borrow_mut(|(poses, _)| compute_distances(mm, d, &g, qi.row(k), poses, o))
-            })
+            convert::run(py, &m, qi.rows, &[p, DISTANCE_LEN], None, &[Some(&qi)], |mm, d, k, o| one(mm, d, &g, qi.row(k), o))
         })
     }
 
@@ -185,15 +206,19 @@ impl PyCollisionModel {
             if !margin.is_finite() {
                 return Err(errors::what::<errors::RangeError>("margin", format!("margin: must be finite, got {margin}")));
             }
+            let one = |m: &Model, d: &mut Data, g: &GeometryModel, qs: &[f64], o: &mut [f64]| {
+                let hit = WORK.with_borrow_mut(|(poses, _)| in_collision(m, d, g, qs, margin, poses))?;
+                o[0] = hit.map_or(-1.0, |h| h as f64);
+                Ok(())
+            };
+            if let Some(r) = self.single(py, model, q, &[], one)? {
+                return Ok(r);
+            }
             let m = model.model()?;
             let g = self.checked(&m)?;
             let arr = as_array(q, "q")?;
             let qi = model.q_rows(&arr, "q", &m)?;
-            let r = convert::run(py, &m, qi.rows, &[], None, &[Some(&qi)], |mm, d, k, o| {
-                let hit = WORK.with_borrow_mut(|(poses, _)| in_collision(mm, d, &g, qi.row(k), margin, poses))?;
-                o[0] = hit.map_or(-1.0, |h| h as f64);
-                Ok(())
-            })?;
+            let r = convert::run(py, &m, qi.rows, &[], None, &[Some(&qi)], |mm, d, k, o| one(mm, d, &g, qi.row(k), o))?;
             Ok(r)
         })
     }
@@ -201,19 +226,24 @@ impl PyCollisionModel {
     /// the distance Jacobian d(d_k)/dq at q: (P, n), a batch (N, P, n)
     fn distance_jacobian<'py>(&self, py: Python<'py>, model: &PyModel, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         guarded("distance_jacobian", || {
+            let p = self.inner.pairs.len();
+            let rows = |m: &Model, d: &mut Data, g: &GeometryModel, qs: &[f64], o: &mut [f64]| {
+                WORK.with_borrow_mut(|(poses, dist)| {
+                    dist.resize(p * DISTANCE_LEN, 0.0);
+                    compute_distances(m, d, g, qs, poses, dist)?;
+                    distance_jacobian(m, d, g, dist, o);
+                    Ok(())
+                })
+            };
+            let n = model.lease()?.model().nv();
+            if let Some(r) = self.single(py, model, q, &[p, n], rows)? {
+                return Ok(r);
+            }
             let m = model.model()?;
             let g = self.checked(&m)?;
             let arr = as_array(q, "q")?;
             let qi = model.q_rows(&arr, "q", &m)?;
-            let (p, n) = (g.pairs.len(), m.nv());
-            convert::run(py, &m, qi.rows, &[p, n], None, &[Some(&qi)], |mm, d, k, o| {
-                WORK.with_borrow_mut(|(poses, dist)| {
-                    dist.resize(p * DISTANCE_LEN, 0.0);
-                    compute_distances(mm, d, &g, qi.row(k), poses, dist)?;
-                    distance_jacobian(mm, d, &g, dist, o);
-                    Ok(())
-                })
-            })
+            convert::run(py, &m, qi.rows, &[p, n], None, &[Some(&qi)], |mm, d, k, o| rows(mm, d, &g, qi.row(k), o))
         })
     }
 

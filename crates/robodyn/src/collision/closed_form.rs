@@ -1,5 +1,6 @@
 //! Closed forms: closest points of two segments (a sphere is a segment of length 0, a capsule a
-//! segment swept by a ball), and the distance of a convex shape to a half-space.
+//! segment swept by a ball), and the nearest boundary point of a cylinder or a box to a point
+//! (a sphere's centre).
 use crate::math::Vec3;
 
 /// closest points of segments [p1, q1] and [p2, q2]: (c1, c2) (Ericson, Real-Time Collision
@@ -68,6 +69,35 @@ pub fn swept_balls(a0: &Vec3, a1: &Vec3, ra: f64, b0: &Vec3, b1: &Vec3, rb: f64)
     // the normal: along the centres' segment, any direction when they coincide
     let n = if l > 1e-300 { w / l } else { any_normal(&(a1 - a0 + (b1 - b0))) };
     (l - ra - rb, ca + n * ra, cb - n * rb, n)
+}
+
+/// the point of the boundary of the cylinder of `radius` about z, z in [-half_length,
+/// half_length], nearest to `c` (all in the cylinder's frame), and whether `c` is inside
+/// (then the nearest of the side and the two end faces)
+pub fn cylinder_boundary_point(c: &Vec3, radius: f64, half_length: f64) -> (Vec3, bool) {
+    let rho = c.x.hypot(c.y);
+    // the radial direction (any for a point on the axis)
+    let (ux, uy) = if rho > 0.0 { (c.x / rho, c.y / rho) } else { (1.0, 0.0) };
+    if rho <= radius && c.z.abs() <= half_length {
+        let (side, cap) = (radius - rho, half_length - c.z.abs());
+        let p = if cap < side { Vec3::new(c.x, c.y, half_length.copysign(c.z)) } else { Vec3::new(ux * radius, uy * radius, c.z) };
+        return (p, true);
+    }
+    let r = rho.min(radius);
+    (Vec3::new(ux * r, uy * r, c.z.clamp(-half_length, half_length)), false)
+}
+
+/// the point of the boundary of the box |x_i| <= half_i nearest to `c` (box frame), and whether
+/// `c` is inside (then on the nearest face)
+pub fn box_boundary_point(c: &Vec3, half: &Vec3) -> (Vec3, bool) {
+    let inside = (0..3).all(|i| c[i].abs() <= half[i]);
+    if !inside {
+        return (Vec3::new(c.x.clamp(-half.x, half.x), c.y.clamp(-half.y, half.y), c.z.clamp(-half.z, half.z)), false);
+    }
+    let k = (0..3).min_by(|&i, &j| (half[i] - c[i].abs()).total_cmp(&(half[j] - c[j].abs()))).unwrap_or(0);
+    let mut p = *c;
+    p[k] = half[k].copysign(c[k]);
+    (p, true)
 }
 
 #[cfg(test)]

@@ -2,20 +2,33 @@
 //! and the unit normal from A to B, all in the world frame; all pairs of a configuration; the
 //! boolean check with early exit and margin.
 //!
-//! Sphere and capsule pairs take the closed form of `closed_form::swept_balls`; a half-space
-//! against any shape its support point; the other pairs parry's GJK (distance) and EPA
-//! (penetration) through `parry3d_f64::query::contact` with an unbounded prediction, so far
-//! pairs get their exact distance too (no cut-off).
-use crate::collision::closed_form::{any_normal, swept_balls};
+//! The narrow phase, cheapest first:
+//! - sphere and capsule pairs: the closed form of `closed_form::swept_balls`;
+//! - a half-space against any shape: that shape's support point;
+//! - a sphere against a cylinder or a box: its centre's nearest boundary point (closed form);
+//! - a cylinder against a cylinder or a capsule: the capsules around them (closed form) where
+//!   both of the capsules' witness points lie on the shapes themselves (their sides): there the
+//!   two really are one, since each shape lies inside its capsule;
+//! - the rest (and those cylinder pairs whose closest points are on a rim or an end face): our
+//!   GJK on the cores (`gjk`), to a duality gap of 1e-12 m, so far pairs get their exact
+//!   distance too (no cut-off), started from the capsules' closest points where there are some;
+//! - cores that overlap: parry3d-f64's EPA (`query::contact`) for the penetration depth, or for a
+//!   sphere whose centre is inside a hull that centre's nearest boundary point.
+use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
 use crate::collision::geometry::GeometryModel;
+use crate::collision::gjk::{gjk_closer_than, gjk_distance, Gjk};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
+use crate::collision::support::Core;
 use parry3d_f64::math::Pose;
 use parry3d_f64::shape::SharedShape;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::forward_kinematics;
-use crate::math::{Se3, Vec3};
+use crate::math::{Mat3, Se3, Vec3};
 use crate::model::data::Data;
 use crate::model::Model;
+
+/// GJK's stopping tolerance [m]: the duality gap, which bounds the distance's error
+pub const GJK_TOLERANCE: f64 = 1e-12;
 
 /// floats per pair in a flat result: distance, p_a (3), p_b (3), normal (3)
 pub const DISTANCE_LEN: usize = 10;
@@ -72,10 +85,7 @@ fn to_half_space(a: &Shape, xa: &Se3, normal: &Vec3, offset: f64, xh: &Se3) -> P
 pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance> {
     // sphere and capsule pairs: the closed form
     if let (Some((ha, ra)), Some((hb, rb))) = (a.swept_ball(), b.swept_ball()) {
-        let (a0, a1) = segment(xa, ha);
-        let (b0, b1) = segment(xb, hb);
-        let (distance, p_a, p_b, normal) = swept_balls(&a0, &a1, ra, &b0, &b1, rb);
-        return Ok(PairDistance { distance, p_a, p_b, normal });
+        return Ok(swept_pair(xa, ha, ra, xb, hb, rb));
     }
     // a half-space: the support point of the other shape
     match (&a.kind, &b.kind) {
@@ -86,68 +96,135 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
         (ShapeKind::HalfSpace { normal, offset }, _) => return Ok(to_half_space(b, xb, normal, *offset, xa).swapped()),
         _ => {}
     }
-    // a sphere against any other shape: its centre projected on that shape's boundary
+    // a sphere against a cylinder or a box: its centre's nearest boundary point
+    if let Some(r) = sphere_to_primitive(a, xa, b, xb) {
+        return Ok(r.swapped());
+    }
+    if let Some(r) = sphere_to_primitive(b, xb, a, xa) {
+        return Ok(r);
+    }
+    // cylinders with cylinders or capsules: their capsules where those touch the shapes' sides
+    let mut start = None;
+    if let (Some((ha, ra)), Some((hb, rb))) = (around(a), around(b)) {
+        let r = swept_pair(xa, ha, ra, xb, hb, rb);
+        if r.distance > 0.0 && on_side(a, xa, &r.p_a) && on_side(b, xb, &r.p_b) {
+            return Ok(r);
+        }
+        start = Some(r.p_a - r.p_b);
+    }
+    gjk_pair(a, xa, b, xb, start)
+}
+
+/// the closed form of two swept balls (segment half lengths `ha`, `hb` on z, radii `ra`, `rb`)
+#[inline]
+fn swept_pair(xa: &Se3, ha: f64, ra: f64, xb: &Se3, hb: f64, rb: f64) -> PairDistance {
+    let (a0, a1) = segment(xa, ha);
+    let (b0, b1) = segment(xb, hb);
+    let (distance, p_a, p_b, normal) = swept_balls(&a0, &a1, ra, &b0, &b1, rb);
+    PairDistance { distance, p_a, p_b, normal }
+}
+
+/// the capsule (half length, radius) that holds a cylinder or is a capsule; None for others
+#[inline]
+fn around(s: &Shape) -> Option<(f64, f64)> {
+    match s.kind {
+        ShapeKind::Cylinder { radius, half_length } | ShapeKind::Capsule { radius, half_length } => Some((half_length, radius)),
+        _ => None,
+    }
+}
+
+/// true when the world point `p` of the capsule around `s` (at `x`) lies on `s` itself: between a
+/// cylinder's end faces (a point of its capsule there is on its side), anywhere for a capsule
+#[inline]
+fn on_side(s: &Shape, x: &Se3, p: &Vec3) -> bool {
+    match s.kind {
+        ShapeKind::Cylinder { half_length, .. } => (p - x.p).dot(&x.r.column(2)).abs() <= half_length + 1e-12,
+        _ => true,
+    }
+}
+
+/// `a` a sphere and `b` a cylinder or a box: the distance from B to A (None for other kinds)
+#[inline]
+fn sphere_to_primitive(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Option<PairDistance> {
+    let ShapeKind::Sphere { radius } = a.kind else { return None };
+    let c = xb.r.tr_mul(&(xa.p - xb.p));
+    let (p, inside) = match &b.kind {
+        ShapeKind::Cylinder { radius, half_length } => cylinder_boundary_point(&c, *radius, *half_length),
+        ShapeKind::Box { half } => box_boundary_point(&c, half),
+        _ => return None,
+    };
+    Some(ball_to_boundary(radius, &xa.p, &(xb.p + xb.r * p), inside))
+}
+
+/// the distance from a shape (A) to a ball (B) of `radius` at `c`, given the nearest point `p` of
+/// A's boundary to c and whether c is inside A (then c leaves A through p)
+#[inline]
+fn ball_to_boundary(radius: f64, c: &Vec3, p: &Vec3, inside: bool) -> PairDistance {
+    let w = c - p;
+    let l = w.norm();
+    let n = if l > 1e-300 { if inside { -w / l } else { w / l } } else { any_normal(c) };
+    let depth = if inside { -l } else { l };
+    PairDistance { distance: depth - radius, p_a: *p, p_b: c - n * radius, normal: n }
+}
+
+/// A's pose and B's pose in A's frame (r_ab, p_ab)
+#[inline]
+fn relative(xa: &Se3, xb: &Se3) -> (Mat3, Vec3) {
+    (xa.r.tr_mul(&xb.r), xa.r.tr_mul(&(xb.p - xa.p)))
+}
+
+/// GJK's first direction in A's frame: `start` (world, about p_a - p_b) or the cores' centres
+#[inline]
+fn first_direction(a: &Shape, xa: &Se3, b: &Shape, r_ab: &Mat3, p_ab: &Vec3, start: Option<Vec3>) -> Vec3 {
+    match start {
+        Some(v) => xa.r.tr_mul(&v),
+        None => a.core().centre() - (p_ab + r_ab * b.core().centre()),
+    }
+}
+
+/// the distance by GJK on the cores less their radii; penetration by EPA where they overlap
+fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Result<PairDistance> {
+    if matches!(a.core(), Core::None) || matches!(b.core(), Core::None) {
+        return Err(Error::OutOfRange { what: "collision pair".into(), detail: format!("no narrow phase for {:?} and {:?}", a.kind, b.kind) });
+    }
+    let (r_ab, p_ab) = relative(xa, xb);
+    let v0 = first_direction(a, xa, b, &r_ab, &p_ab, start);
+    match gjk_distance(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE) {
+        Gjk::Separated { distance, p_a, p_b, .. } => {
+            // grow the cores by their radii along the normal (exact for penetration too)
+            let n = (p_b - p_a) / distance;
+            let (ma, mb) = (a.margin(), b.margin());
+            let world = |p: Vec3| xa.p + xa.r * p;
+            Ok(PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n })
+        }
+        Gjk::Overlapping => penetration(a, xa, b, xb),
+    }
+}
+
+/// the penetration of shapes whose cores overlap: a sphere's centre inside a hull leaves through
+/// its nearest boundary point (parry's projection); the others by parry's EPA
+fn penetration(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance> {
     if let (ShapeKind::Sphere { radius }, Some(gb)) = (&a.kind, b.parry()) {
-        return Ok(sphere_to_shape(*radius, &xa.p, gb, &b.parry_frame(xb)).swapped());
+        return Ok(sphere_in_parry_shape(*radius, &xa.p, gb, &b.parry_frame(xb)).swapped());
     }
     if let (ShapeKind::Sphere { radius }, Some(ga)) = (&b.kind, a.parry()) {
-        return Ok(sphere_to_shape(*radius, &xb.p, ga, &a.parry_frame(xa)));
+        return Ok(sphere_in_parry_shape(*radius, &xb.p, ga, &a.parry_frame(xa)));
     }
-    // the rest: GJK / EPA (every kind but the half-space has a parry shape)
     let (Some(ga), Some(gb)) = (a.parry(), b.parry()) else {
         return Err(Error::OutOfRange { what: "collision pair".into(), detail: format!("no narrow phase for {:?} and {:?}", a.kind, b.kind) });
     };
     let c = parry3d_f64::query::contact(&a.parry_frame(xa), ga.0.as_ref(), &b.parry_frame(xb), gb.0.as_ref(), f64::MAX)
         .map_err(|_| Error::OutOfRange { what: "collision pair".into(), detail: format!("no distance between {:?} and {:?}", a.kind, b.kind) })?
         .ok_or_else(|| Error::OutOfRange { what: "collision pair".into(), detail: "the narrow phase gave no answer".into() })?;
-    let mut r = PairDistance { distance: c.dist, p_a: nv(c.point1), p_b: nv(c.point2), normal: nv(c.normal1) };
-    if r.distance > 0.0 {
-        polish(&mut r, ga, &a.parry_frame(xa), gb, &b.parry_frame(xb));
-    }
-    Ok(r)
+    Ok(PairDistance { distance: c.dist, p_a: nv(c.point1), p_b: nv(c.point2), normal: nv(c.normal1) })
 }
 
-/// the distance from shape `g` (A, at parry pose `x`) to a sphere (B) of `radius` at `c`:
-/// the centre's projection on A's boundary (closed form for cylinders and boxes)
-fn sphere_to_shape(radius: f64, c: &Vec3, g: &SharedShape, x: &Pose) -> PairDistance {
+/// the distance from shape `g` (A, at parry pose `x`) to a sphere (B) of `radius` at `c`, by
+/// the centre's projection on A's boundary
+fn sphere_in_parry_shape(radius: f64, c: &Vec3, g: &SharedShape, x: &Pose) -> PairDistance {
     let pr = g.project_point(x, gv(c), false);
-    let p = nv(pr.point);
-    let w = c - p;
-    let l = w.norm();
-    // outside: from the surface to the centre; inside: the centre leaves through p
-    let n = if l > 1e-300 { if pr.is_inside { -w / l } else { w / l } } else { any_normal(c) };
-    let depth = if pr.is_inside { -l } else { l };
-    PairDistance { distance: depth - radius, p_a: p, p_b: c - n * radius, normal: n }
+    ball_to_boundary(radius, c, &nv(pr.point), pr.is_inside)
 }
-
-/// refine GJK's witness points of a separated pair by alternating projections (each point
-/// projected on the other shape; closed-form projections for cylinders and boxes): parry's GJK
-/// stops at a relative tolerance (1e-6 m on far cylinders), this brings it to ~1e-12 m
-fn polish(r: &mut PairDistance, ga: &SharedShape, xa: &Pose, gb: &SharedShape, xb: &Pose) {
-    let (mut pa, mut pb) = (r.p_a, r.p_b);
-    for _ in 0..POLISH_ITERATIONS {
-        let na = nv(ga.project_point(xa, gv(&pb), true).point);
-        let nb = nv(gb.project_point(xb, gv(&na), true).point);
-        // accept only steps that bring the points closer; stop when the distance settles
-        let (before, after) = ((pb - pa).norm(), (nb - na).norm());
-        if after > before {
-            break;
-        }
-        pa = na;
-        pb = nb;
-        if before - after < 1e-15 {
-            break;
-        }
-    }
-    let w = pb - pa;
-    let l = w.norm();
-    if l > 0.0 {
-        *r = PairDistance { distance: l, p_a: pa, p_b: pb, normal: w / l };
-    }
-}
-
-/// at most this many alternating projections after GJK
-const POLISH_ITERATIONS: usize = 24;
 
 /// object poses for configuration q: forward kinematics, then every object's world pose
 #[inline]
@@ -167,20 +244,18 @@ pub fn compute_distances(model: &Model, data: &mut Data, geom: &GeometryModel, q
     Ok(())
 }
 
-/// true when the shapes are closer than `margin`: GJK pairs by parry's intersection test
-/// (margin 0) or its distance (margin > 0) without EPA or the witness points' polish
+/// true when the shapes are closer than `margin`: the closed forms where they apply, otherwise
+/// GJK stopped as soon as a bound of the distance decides (no EPA, no witness points)
 pub fn closer_than(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, margin: f64) -> Result<bool> {
-    let gjk = a.swept_ball().is_none() && b.swept_ball().is_none() && margin >= 0.0;
-    if let (true, Some(ga), Some(gb)) = (gjk, a.parry(), b.parry()) {
-        let (pa, pb) = (a.parry_frame(xa), b.parry_frame(xb));
-        let unsupported = |_| Error::OutOfRange { what: "collision pair".into(), detail: format!("no test between {:?} and {:?}", a.kind, b.kind) };
-        return if margin == 0.0 {
-            parry3d_f64::query::intersection_test(&pa, ga.0.as_ref(), &pb, gb.0.as_ref()).map(|i| i.intersecting).map_err(unsupported)
-        } else {
-            Ok(parry3d_f64::query::distance(&pa, ga.0.as_ref(), &pb, gb.0.as_ref()).map_err(unsupported)?.distance < margin)
-        };
+    let closed = (a.swept_ball().is_some() && b.swept_ball().is_some())
+        || matches!((&a.kind, &b.kind), (ShapeKind::Sphere { .. }, ShapeKind::Cylinder { .. } | ShapeKind::Box { .. }) | (ShapeKind::Cylinder { .. } | ShapeKind::Box { .. }, ShapeKind::Sphere { .. }));
+    let supported = !matches!(a.core(), Core::None) && !matches!(b.core(), Core::None);
+    if closed || !supported || margin < 0.0 {
+        return Ok(pair_distance(a, xa, b, xb)?.distance < margin);
     }
-    Ok(pair_distance(a, xa, b, xb)?.distance < margin)
+    let (r_ab, p_ab) = relative(xa, xb);
+    let v0 = first_direction(a, xa, b, &r_ab, &p_ab, None);
+    Ok(gjk_closer_than(a.core(), b.core(), &r_ab, &p_ab, &v0, margin + a.margin() + b.margin()))
 }
 
 /// the first pair (index in `geom.pairs`) closer than `margin` (distance < margin), or None;
@@ -199,4 +274,104 @@ pub fn in_collision(model: &Model, data: &mut Data, geom: &GeometryModel, q: &[f
         }
     }
     Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    //! Every pair of kinds at random poses: the answer carries its own certificate (witness
+    //! points on the shapes, |p_b - p_a| = d, and the plane of the normal separating the shapes
+    //! up to d: then d is the distance to that gap), and agrees with parry's GJK.
+    use super::*;
+    use proptest::prelude::*;
+
+    /// one of our shapes from a kind number and three sizes in [0.05, 0.5]
+    fn shape(kind: u8, s: [f64; 3]) -> Shape {
+        match kind % 5 {
+            0 => Shape::sphere(s[0]).unwrap(),
+            1 => Shape::capsule(s[0], s[1]).unwrap(),
+            2 => Shape::cylinder(s[0], s[1]).unwrap(),
+            3 => Shape::cuboid(Vec3::new(s[0], s[1], s[2])).unwrap(),
+            _ => {
+                // a hull of points on an ellipsoid
+                let pts: Vec<Vec3> = (0..60)
+                    .map(|k| {
+                        let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / 60.0).acos());
+                        Vec3::new(s[0] * f.sin() * t.cos(), s[1] * f.sin() * t.sin(), s[2] * f.cos())
+                    })
+                    .collect();
+                Shape::convex(&pts).unwrap()
+            }
+        }
+    }
+
+    fn pose(rpy: [f64; 3], p: [f64; 3]) -> Se3 {
+        Se3::new(nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]).into_inner(), Vec3::new(p[0], p[1], p[2]))
+    }
+
+    /// the largest n.x over the shape (a scan of every vertex for a hull)
+    fn extent(s: &Shape, x: &Se3, n: &Vec3) -> f64 {
+        match &s.kind {
+            ShapeKind::Convex { points } => points.iter().map(|p| n.dot(&x.act(p))).fold(f64::MIN, f64::max),
+            _ => n.dot(&s.support_point(x, n)),
+        }
+    }
+
+    /// how far the world point p lies outside the shape (0 inside), by parry's projection
+    fn outside(s: &Shape, x: &Se3, p: &Vec3) -> f64 {
+        let g = s.parry().unwrap();
+        let pr = g.project_point(&s.parry_frame(x), gv(p), true);
+        (nv(pr.point) - p).norm()
+    }
+
+    fn check(ka: u8, sa: [f64; 3], xa: Se3, kb: u8, sb: [f64; 3], xb: Se3) {
+        let (a, b) = (shape(ka, sa), shape(kb, sb));
+        let r = pair_distance(&a, &xa, &b, &xb).unwrap();
+        assert!((r.normal.norm() - 1.0).abs() < 1e-12);
+        let reference = parry3d_f64::query::distance(&a.parry_frame(&xa), a.parry().unwrap().0.as_ref(), &b.parry_frame(&xb), b.parry().unwrap().0.as_ref()).unwrap().distance;
+        if r.distance > 1e-9 {
+            // witness points on the shapes, |p_b - p_a| = d along the normal
+            assert!(outside(&a, &xa, &r.p_a) < 1e-9 && outside(&b, &xb, &r.p_b) < 1e-9, "{:?} {:?}", a.kind, b.kind);
+            assert!(((r.p_b - r.p_a).norm() - r.distance).abs() < 1e-12);
+            assert!(((r.p_b - r.p_a).dot(&r.normal) - r.distance).abs() < 1e-12);
+            // the separating plane: the distance is at least the gap between the shapes along n
+            let lower = -extent(&b, &xb, &-r.normal) - extent(&a, &xa, &r.normal);
+            assert!(r.distance - lower < 1e-10, "{:?} {:?}: d {} lower {}", a.kind, b.kind, r.distance, lower);
+            assert!((r.distance - reference).abs() < 1e-5, "{} vs parry {}", r.distance, reference);
+        } else {
+            assert!(reference < 1e-6, "{:?} {:?}: d {} vs parry {}", a.kind, b.kind, r.distance, reference);
+        }
+        // the boolean check agrees with the distance
+        for margin in [0.0, 0.05, 0.3] {
+            if (r.distance - margin).abs() > 1e-9 {
+                assert_eq!(closer_than(&a, &xa, &b, &xb, margin).unwrap(), r.distance < margin, "{:?} {:?} margin {margin}", a.kind, b.kind);
+            }
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+        #[test]
+        fn every_pair_of_kinds(ka in 0u8..5, kb in 0u8..5, sa in prop::array::uniform3(0.05..0.5f64), sb in prop::array::uniform3(0.05..0.5f64),
+                               ra in prop::array::uniform3(-3.2..3.2f64), rb in prop::array::uniform3(-3.2..3.2f64),
+                               pb in prop::array::uniform3(-1.5..1.5f64)) {
+            check(ka, sa, pose(ra, [0.0; 3]), kb, sb, pose(rb, pb));
+        }
+    }
+
+    #[test]
+    fn far_and_parallel_cylinders() {
+        // far apart (exact, no cut-off), parallel sides (the capsules' closed form), end to end
+        // (GJK on the faces) and rim to rim (GJK on the curved edges)
+        let c = Shape::cylinder(0.09, 0.28).unwrap();
+        let cases = [
+            (pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [25.0, 0.0, 0.0]), 25.0 - 0.18),
+            (pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.3, 0.0, 0.05]), 0.12),
+            (pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.05, 0.0, 0.5]), 0.5 - 0.28),
+        ];
+        for (xa, xb, want) in cases {
+            let r = pair_distance(&c, &xa, &c, &xb).unwrap();
+            assert!((r.distance - want).abs() < 1e-12, "{} vs {want}", r.distance);
+        }
+        check(2, [0.09, 0.28, 0.0], pose([0.4, 0.0, 0.0], [0.0; 3]), 2, [0.09, 0.28, 0.0], pose([-0.3, 0.9, 0.0], [0.25, 0.1, 0.33]));
+    }
 }

@@ -1,9 +1,13 @@
 //! Collision geometry and distances (beside the model, below kinematics' users).
 //!
 //! - `shape`: the shapes (sphere, capsule, cylinder, box, convex hull, half-space) with their
-//!   checks, bounding radii and support points; the narrow phase of parry3d-f64 behind them.
+//!   checks, bounding radii and support points; parry3d-f64 builds the hulls and gives the
+//!   penetration depth (EPA) of shapes whose cores overlap.
 //! - `closed_form`: segment-segment closest points (Ericson 2005, sect. 5.1.9) for sphere and
-//!   capsule pairs, and the support-point distance to a half-space.
+//!   capsule pairs (and cylinders where the capsule's witness points lie on them), a point's
+//!   nearest boundary point on a cylinder or a box (a sphere against them).
+//! - `support`: the shapes' cores (a point, a segment, a cylinder, a box, a hull with its vertex
+//!   graph) and their support maps; `gjk`: our GJK distance on two cores, in f64, no allocation.
 //! - `geometry`: `GeometryModel` (the objects: a shape on a body or in the world, with its
 //!   placement, and the pairs to check), beside `Model` as Pinocchio's GeometryModel.
 //! - `distance`: one pair's signed distance with witness points and normal; all pairs of a
@@ -12,8 +16,10 @@
 pub mod closed_form;
 pub mod distance;
 pub mod geometry;
+pub mod gjk;
 pub mod jacobian;
 pub mod shape;
+pub mod support;
 
 pub use distance::{compute_distances, in_collision, pair_distance, PairDistance, DISTANCE_LEN};
 pub use geometry::{GeometryModel, GeometryObject, PairDrop};

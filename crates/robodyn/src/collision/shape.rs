@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Se3, Vec3};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
+use crate::collision::support::{Core, HullGraph};
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
 
 /// what a shape is, with its sizes [m] (the fields are named in each variant's line)
@@ -25,13 +26,18 @@ pub enum ShapeKind {
     HalfSpace { normal: Vec3, offset: f64 },
 }
 
-/// a checked shape, with the parry shape of the narrow phase for the kinds that need GJK/EPA
+/// a checked shape: its core and radius for our GJK (a sphere is a point grown by its radius, a
+/// capsule a segment), and the parry shape for the penetration depth (EPA) of overlapping cores
 #[derive(Clone)]
 pub struct Shape {
     /// kind and sizes
     pub kind: ShapeKind,
     /// radius of a ball about the shape's origin that holds it (infinite for a half-space)
     pub bounding_radius: f64,
+    /// the core (the shape less `margin`) with its support map
+    core: Core,
+    /// the radius grown around the core [m] (a sphere's, a capsule's; 0 for the others)
+    margin: f64,
     /// the parry shape in parry's frame (its cylinders are along y: see `parry_frame`)
     parry: Option<SharedShape>,
 }
@@ -76,7 +82,27 @@ pub(crate) fn parry_pose(x: &Se3) -> Pose {
 
 impl Shape {
     fn new(kind: ShapeKind, bounding_radius: f64, parry: Option<SharedShape>) -> Shape {
-        Shape { kind, bounding_radius, parry }
+        let (core, margin) = match &kind {
+            ShapeKind::Sphere { radius } => (Core::Point, *radius),
+            ShapeKind::Capsule { radius, half_length } => (Core::Segment { half_length: *half_length }, *radius),
+            ShapeKind::Cylinder { radius, half_length } => (Core::Cylinder { radius: *radius, half_length: *half_length }, 0.0),
+            ShapeKind::Box { half } => (Core::Box { half: *half }, 0.0),
+            // the hull's graph is set by `convex`, which has parry's edges
+            ShapeKind::Convex { .. } | ShapeKind::HalfSpace { .. } => (Core::None, 0.0),
+        };
+        Shape { kind, bounding_radius, core, margin, parry }
+    }
+
+    /// the core of the shape (the shape less `margin`) in its frame
+    #[inline]
+    pub fn core(&self) -> &Core {
+        &self.core
+    }
+
+    /// the radius grown around the core [m]
+    #[inline]
+    pub fn margin(&self) -> f64 {
+        self.margin
     }
 
     /// a sphere of `radius` > 0
@@ -117,7 +143,11 @@ impl Shape {
         })?;
         let verts: Vec<Vec3> = hull.points().iter().map(|p| nv(*p)).collect();
         let r = verts.iter().map(|p| p.norm()).fold(0.0, f64::max);
-        Ok(Shape::new(ShapeKind::Convex { points: verts }, r, Some(SharedShape::new(hull))))
+        let edges: Vec<[u32; 2]> = hull.edges().iter().map(|e| e.vertices).collect();
+        let graph = HullGraph::new(verts.clone(), &edges);
+        let mut s = Shape::new(ShapeKind::Convex { points: verts }, r, Some(SharedShape::new(hull)));
+        s.core = Core::Hull(graph);
+        Ok(s)
     }
 
     /// the half-space normal.x <= offset (normal made unit)
@@ -159,32 +189,8 @@ impl Shape {
     /// the point of the shape (at world pose `x`) farthest along the world direction `dir`
     pub fn support_point(&self, x: &Se3, dir: &Vec3) -> Vec3 {
         let u = x.r.transpose() * dir;
-        let local = match &self.kind {
-            ShapeKind::Sphere { radius } => unit(&u) * *radius,
-            ShapeKind::Capsule { radius, half_length } => Vec3::new(0.0, 0.0, half_length.copysign(u.z)) + unit(&u) * *radius,
-            _ => {
-                let s = self.parry.as_ref().and_then(|s| s.as_support_map()).expect("a support map for this kind");
-                let p = s.local_support_point(gv(&self.to_parry_local(&u)));
-                self.from_parry_local(&nv(p))
-            }
-        };
+        let local = self.core.support(&u, &mut 0) + unit(&u) * self.margin;
         x.p + x.r * local
-    }
-
-    /// a direction in this shape's frame -> parry's frame (cylinders: z -> y)
-    fn to_parry_local(&self, v: &Vec3) -> Vec3 {
-        match self.kind {
-            ShapeKind::Cylinder { .. } => Vec3::new(v.x, v.z, -v.y),
-            _ => *v,
-        }
-    }
-
-    /// a point in parry's frame -> this shape's frame (cylinders: y -> z)
-    fn from_parry_local(&self, v: &Vec3) -> Vec3 {
-        match self.kind {
-            ShapeKind::Cylinder { .. } => Vec3::new(v.x, -v.z, v.y),
-            _ => *v,
-        }
     }
 }
 

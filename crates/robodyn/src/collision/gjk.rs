@@ -1,0 +1,291 @@
+//! GJK distance between two cores (Gilbert, Johnson & Keerthi 1988), written for our shapes in
+//! f64 with no allocation: the simplex's closest point to the origin by Voronoi regions
+//! (Ericson, Real-Time Collision Detection, 2005, sect. 5.1.5 and 5.1.6), stopped on the duality
+//! gap |v| - v.w/|v| <= tol (van den Bergen 2003, sect. 4.3.5), which bounds the distance's error.
+//! Everything is in A's frame: B's support point is carried over by the relative pose.
+use crate::collision::support::Core;
+use crate::math::{Mat3, Vec3};
+
+/// at most this many support points per query (far pairs of curved shapes need ~10-30 at 1e-12)
+const MAX_ITERATIONS: usize = 96;
+
+/// cores closer than this [m] are taken as touching (the caller's penetration path)
+const OVERLAP: f64 = 1e-10;
+
+/// GJK's answer for two cores, A's frame
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Gjk {
+    /// the cores are apart: their distance, witness points (A's frame) and the duality gap that
+    /// bounds the distance's error (distance - gap <= true distance <= distance)
+    Separated {
+        /// [m]
+        distance: f64,
+        /// closest point of A's core
+        p_a: Vec3,
+        /// closest point of B's core
+        p_b: Vec3,
+        /// upper minus lower bound of the distance [m]
+        gap: f64,
+    },
+    /// the cores touch or overlap (distance below 1e-10 m)
+    Overlapping,
+}
+
+/// a support point of the Minkowski difference A - B, with its points on A and B
+#[derive(Clone, Copy, Debug, Default)]
+struct Vertex {
+    w: Vec3,
+    a: Vec3,
+    b: Vec3,
+}
+
+/// up to 4 vertices and their barycentric weights in the closest point
+#[derive(Clone, Copy, Debug, Default)]
+struct Simplex {
+    v: [Vertex; 4],
+    lambda: [f64; 4],
+    n: usize,
+}
+
+/// weights (1 - t, t) of the closest point of segment [a, b] to the origin
+#[inline]
+fn segment_weights(a: &Vec3, b: &Vec3) -> [f64; 2] {
+    let ab = b - a;
+    let t = -a.dot(&ab);
+    if t <= 0.0 {
+        return [1.0, 0.0];
+    }
+    let l = ab.norm_squared();
+    if t >= l {
+        return [0.0, 1.0];
+    }
+    let t = t / l;
+    [1.0 - t, t]
+}
+
+/// barycentric weights of the closest point of triangle abc to the origin (Ericson 5.1.5)
+#[inline]
+fn triangle_weights(a: &Vec3, b: &Vec3, c: &Vec3) -> [f64; 3] {
+    let (ab, ac) = (b - a, c - a);
+    // vertex region a
+    let (d1, d2) = (-ab.dot(a), -ac.dot(a));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return [1.0, 0.0, 0.0];
+    }
+    // vertex region b
+    let (d3, d4) = (-ab.dot(b), -ac.dot(b));
+    if d3 >= 0.0 && d4 <= d3 {
+        return [0.0, 1.0, 0.0];
+    }
+    // edge region ab
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let t = d1 / (d1 - d3);
+        return [1.0 - t, t, 0.0];
+    }
+    // vertex region c
+    let (d5, d6) = (-ab.dot(c), -ac.dot(c));
+    if d6 >= 0.0 && d5 <= d6 {
+        return [0.0, 0.0, 1.0];
+    }
+    // edge region ac
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let t = d2 / (d2 - d6);
+        return [1.0 - t, 0.0, t];
+    }
+    // edge region bc
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0 {
+        let t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return [0.0, 1.0 - t, t];
+    }
+    // the face
+    let s = 1.0 / (va + vb + vc);
+    let (v, w) = (vb * s, vc * s);
+    [1.0 - v - w, v, w]
+}
+
+/// barycentric weights of the closest point of tetrahedron abcd to the origin, None when the
+/// origin is inside (Ericson 5.1.6: the best of the faces whose plane separates the origin from
+/// the opposite vertex; every face for a flat tetrahedron)
+#[inline]
+fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
+    // faces (i, j, k) and the opposite vertex l
+    const FACES: [[usize; 4]; 4] = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
+    let vol = (p[1] - p[0]).dot(&(p[2] - p[0]).cross(&(p[3] - p[0])));
+    let scale = (p[1] - p[0]).norm() * (p[2] - p[0]).norm() * (p[3] - p[0]).norm();
+    let flat = vol.abs() <= 1e-12 * scale;
+    let mut best: Option<(f64, [f64; 4])> = None;
+    for f in FACES {
+        let (a, b, c, d) = (&p[f[0]], &p[f[1]], &p[f[2]], &p[f[3]]);
+        let n = (b - a).cross(&(c - a));
+        let (side_o, side_d) = (-a.dot(&n), (d - a).dot(&n));
+        if !flat && side_o * side_d >= 0.0 {
+            continue;
+        }
+        let t = triangle_weights(a, b, c);
+        let x = a * t[0] + b * t[1] + c * t[2];
+        let dd = x.norm_squared();
+        if best.is_none_or(|(bd, _)| dd < bd) {
+            let mut l = [0.0; 4];
+            l[f[0]] = t[0];
+            l[f[1]] = t[1];
+            l[f[2]] = t[2];
+            best = Some((dd, l));
+        }
+    }
+    best.map(|(_, l)| l)
+}
+
+impl Simplex {
+    /// set the weights, drop the vertices of weight 0, and return the closest point (None: the
+    /// origin is inside the tetrahedron)
+    fn reduce(&mut self) -> Option<Vec3> {
+        let w = |k: usize| self.v[k].w;
+        let lambda: [f64; 4] = match self.n {
+            1 => [1.0, 0.0, 0.0, 0.0],
+            2 => {
+                let l = segment_weights(&w(0), &w(1));
+                [l[0], l[1], 0.0, 0.0]
+            }
+            3 => {
+                let l = triangle_weights(&w(0), &w(1), &w(2));
+                [l[0], l[1], l[2], 0.0]
+            }
+            _ => tetrahedron_weights(&[w(0), w(1), w(2), w(3)])?,
+        };
+        let mut kept = 0;
+        for k in 0..self.n {
+            if lambda[k] > 0.0 {
+                self.v[kept] = self.v[k];
+                self.lambda[kept] = lambda[k];
+                kept += 1;
+            }
+        }
+        self.n = kept;
+        Some((0..kept).map(|k| self.v[k].w * self.lambda[k]).sum())
+    }
+
+    /// true when `w` is (to rounding) one of the vertices
+    #[inline]
+    fn holds(&self, w: &Vec3) -> bool {
+        self.v[..self.n].iter().any(|x| (x.w - w).norm_squared() <= 1e-30 * (1.0 + w.norm_squared()))
+    }
+
+    /// the witness points on A and B
+    #[inline]
+    fn witnesses(&self) -> (Vec3, Vec3) {
+        let mut pa = Vec3::zeros();
+        let mut pb = Vec3::zeros();
+        for k in 0..self.n {
+            pa += self.v[k].a * self.lambda[k];
+            pb += self.v[k].b * self.lambda[k];
+        }
+        (pa, pb)
+    }
+}
+
+/// the distance between core `a` (in its frame) and core `b` at pose (`r_ab`, `p_ab`) in A's
+/// frame, starting from the direction `v0` (about p_a - p_b: a good guess saves iterations),
+/// stopped when the duality gap is at most `tol` [m]
+pub fn gjk_distance(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Gjk {
+    run(a, b, r_ab, p_ab, v0, tol, None)
+}
+
+/// true when the cores are closer than `t` [m] (touching counts): GJK stopped as soon as a
+/// lower bound of the distance reaches `t` (a separating plane) or an upper bound falls below
+pub fn gjk_closer_than(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, t: f64) -> bool {
+    match run(a, b, r_ab, p_ab, v0, 1e-12, Some(t)) {
+        Gjk::Overlapping => true,
+        Gjk::Separated { distance, .. } => distance < t,
+    }
+}
+
+/// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t
+fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
+    let (mut ha, mut hb) = (0u32, 0u32);
+    let mut support = |d: &Vec3| {
+        let pa = a.support(d, &mut ha);
+        let pb = p_ab + r_ab * b.support(&(r_ab.tr_mul(&(-d))), &mut hb);
+        Vertex { w: pa - pb, a: pa, b: pb }
+    };
+    let mut s = Simplex::default();
+    let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
+    let mut vv = f64::INFINITY;
+    let mut gap = f64::INFINITY;
+    for _ in 0..MAX_ITERATIONS {
+        let x = support(&-v);
+        // a separating plane: the distance is at least v.w/|v|
+        if let Some(t) = decide {
+            let n = v.norm();
+            if v.dot(&x.w) >= t * n {
+                return Gjk::Separated { distance: vv.sqrt().max(t), p_a: x.a, p_b: x.b, gap: f64::INFINITY };
+            }
+        }
+        if s.n > 0 {
+            // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance)
+            gap = (vv - v.dot(&x.w)) / vv.sqrt();
+            if gap <= tol || s.holds(&x.w) {
+                break;
+            }
+        }
+        let before = s;
+        s.v[s.n] = x;
+        s.n += 1;
+        let Some(next) = s.reduce() else { return Gjk::Overlapping };
+        let nn = next.norm_squared();
+        if nn <= OVERLAP * OVERLAP {
+            return Gjk::Overlapping;
+        }
+        // rounding: no strict progress, keep the previous simplex
+        if nn >= vv {
+            s = before;
+            break;
+        }
+        v = next;
+        vv = nn;
+        // an upper bound below the threshold decides
+        if decide.is_some_and(|t| vv < t * t) {
+            break;
+        }
+    }
+    let (p_a, p_b) = s.witnesses();
+    Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: gap.max(0.0) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cylinders_side_by_side_and_crossed() {
+        let c = Core::Cylinder { radius: 0.2, half_length: 0.5 };
+        // parallel, 2 m apart: 1.6 m between the sides
+        let r = gjk_distance(&c, &c, &Mat3::identity(), &Vec3::new(2.0, 0.0, 0.0), &Vec3::new(-1.0, 0.0, 0.0), 1e-12);
+        let Gjk::Separated { distance, gap, .. } = r else { panic!("apart") };
+        assert!((distance - 1.6).abs() < 1e-12 && gap <= 1e-12, "{distance} {gap}");
+        // end to end along z, 0.3 m between the faces
+        let r = gjk_distance(&c, &c, &Mat3::identity(), &Vec3::new(0.0, 0.0, 1.3), &Vec3::new(0.0, 0.1, -1.0), 1e-12);
+        let Gjk::Separated { distance, .. } = r else { panic!("apart") };
+        assert!((distance - 0.3).abs() < 1e-12, "{distance}");
+        // overlapping
+        let r = gjk_distance(&c, &c, &Mat3::identity(), &Vec3::new(0.1, 0.0, 0.2), &Vec3::x(), 1e-12);
+        assert_eq!(r, Gjk::Overlapping);
+    }
+
+    #[test]
+    fn segments_and_points_match_the_closed_form() {
+        use crate::collision::closed_form::segment_closest_points;
+        let s = Core::Segment { half_length: 0.4 };
+        let rot = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+        let p = Vec3::new(0.2, 0.5, -0.3);
+        let z = rot.column(2).into_owned() * 0.4;
+        let (ca, cb) = segment_closest_points(&Vec3::new(0.0, 0.0, -0.4), &Vec3::new(0.0, 0.0, 0.4), &(p - z), &(p + z));
+        let Gjk::Separated { distance, p_a, p_b, .. } = gjk_distance(&s, &s, &rot, &p, &Vec3::x(), 1e-13) else { panic!("apart") };
+        assert!((distance - (cb - ca).norm()).abs() < 1e-13);
+        assert!((p_a - ca).norm() < 1e-9 && (p_b - cb).norm() < 1e-9);
+        let Gjk::Separated { distance, .. } = gjk_distance(&Core::Point, &Core::Point, &rot, &p, &Vec3::x(), 1e-13) else { panic!("apart") };
+        assert!((distance - p.norm()).abs() < 1e-15);
+    }
+}

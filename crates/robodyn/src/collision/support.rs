@@ -1,0 +1,171 @@
+//! Support maps of the shapes' cores for our GJK: a shape is its core (a point, a segment, a
+//! cylinder, a box, a convex hull) grown by a radius (a sphere's, a capsule's; 0 otherwise), as
+//! in van den Bergen, Collision Detection in Interactive 3D Environments, 2003, sect. 4.3.
+//! Everything is in the shape's own frame; `Hull` keeps its vertex graph, so its support point
+//! is found by hill climbing from the last one (coal's way) instead of a scan of every vertex.
+use crate::math::Vec3;
+
+/// the vertices of a convex hull and their neighbours (the edges of the hull), compressed rows
+#[derive(Clone, Debug, PartialEq)]
+pub struct HullGraph {
+    /// the hull's vertices, in the shape's frame [m]
+    pub points: Vec<Vec3>,
+    /// neighbours of vertex i: `neighbours[first[i]..first[i + 1]]` (first has points + 1 entries)
+    first: Vec<u32>,
+    /// vertex indexes
+    neighbours: Vec<u32>,
+}
+
+impl HullGraph {
+    /// the graph of `points` with the undirected `edges` (vertex index pairs)
+    pub fn new(points: Vec<Vec3>, edges: &[[u32; 2]]) -> HullGraph {
+        let n = points.len();
+        let mut count = vec![0u32; n + 1];
+        for e in edges {
+            count[e[0] as usize + 1] += 1;
+            count[e[1] as usize + 1] += 1;
+        }
+        for i in 0..n {
+            count[i + 1] += count[i];
+        }
+        let first = count.clone();
+        let mut neighbours = vec![0u32; 2 * edges.len()];
+        let mut at = count;
+        for e in edges {
+            for (from, to) in [(e[0], e[1]), (e[1], e[0])] {
+                neighbours[at[from as usize] as usize] = to;
+                at[from as usize] += 1;
+            }
+        }
+        HullGraph { points, first, neighbours }
+    }
+
+    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated): on a convex
+    /// polytope a vertex with no better neighbour is the best of all (the simplex method's
+    /// argument), and each step strictly increases u . p, so the climb ends
+    #[inline]
+    pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
+        let mut i = *hint as usize;
+        let mut best = self.points[i].dot(u);
+        loop {
+            let mut next = i;
+            for &j in &self.neighbours[self.first[i] as usize..self.first[i + 1] as usize] {
+                let d = self.points[j as usize].dot(u);
+                if d > best {
+                    best = d;
+                    next = j as usize;
+                }
+            }
+            if next == i {
+                break;
+            }
+            i = next;
+        }
+        *hint = i as u32;
+        self.points[i]
+    }
+}
+
+/// the core of a shape (the shape less its radius), in the shape's frame
+#[derive(Clone, Debug, PartialEq)]
+pub enum Core {
+    /// the origin (a sphere's centre)
+    Point,
+    /// the segment z in [-half_length, half_length] (a capsule's axis)
+    Segment {
+        /// [m]
+        half_length: f64,
+    },
+    /// a solid cylinder along z
+    Cylinder {
+        /// [m]
+        radius: f64,
+        /// [m]
+        half_length: f64,
+    },
+    /// a box |x_i| <= half_i
+    Box {
+        /// [m]
+        half: Vec3,
+    },
+    /// a convex hull with its vertex graph
+    Hull(HullGraph),
+    /// no support map (a half-space)
+    None,
+}
+
+/// +a where s >= 0, -a otherwise
+#[inline]
+fn signed(a: f64, s: f64) -> f64 {
+    if s >= 0.0 {
+        a
+    } else {
+        -a
+    }
+}
+
+impl Core {
+    /// the point of the core farthest along `u` (shape frame); `hint` is the hull's last vertex
+    #[inline]
+    pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
+        match self {
+            Core::Point | Core::None => Vec3::zeros(),
+            Core::Segment { half_length } => Vec3::new(0.0, 0.0, signed(*half_length, u.z)),
+            Core::Cylinder { radius, half_length } => {
+                let l = u.x.hypot(u.y);
+                let z = signed(*half_length, u.z);
+                if l > 0.0 {
+                    let k = radius / l;
+                    Vec3::new(u.x * k, u.y * k, z)
+                } else {
+                    Vec3::new(0.0, 0.0, z)
+                }
+            }
+            Core::Box { half } => Vec3::new(signed(half.x, u.x), signed(half.y, u.y), signed(half.z, u.z)),
+            Core::Hull(g) => g.support(u, hint),
+        }
+    }
+
+    /// a point inside the core (its centre), the start of GJK's search
+    #[inline]
+    pub fn centre(&self) -> Vec3 {
+        match self {
+            Core::Hull(g) => g.points.iter().sum::<Vec3>() / g.points.len().max(1) as f64,
+            _ => Vec3::zeros(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hull_climb_finds_the_scan_best() {
+        // a hull of points on an ellipsoid (parry's hull for its edges), against a full scan
+        let pts: Vec<Vec3> = (0..300)
+            .map(|k| {
+                let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / 300.0).acos());
+                Vec3::new(0.3 * f.sin() * t.cos(), 0.1 * f.sin() * t.sin(), 0.2 * f.cos())
+            })
+            .collect();
+        let s = crate::collision::Shape::convex(&pts).unwrap();
+        let Core::Hull(g) = s.core() else { panic!("a hull") };
+        let mut hint = 0;
+        for k in 0..500 {
+            let u = Vec3::new((k as f64 * 0.37).sin(), (k as f64 * 0.91).cos(), (k as f64 * 0.13).sin() - 0.2);
+            let p = g.support(&u, &mut hint);
+            let best = g.points.iter().map(|q| q.dot(&u)).fold(f64::MIN, f64::max);
+            assert!(best - p.dot(&u) < 1e-15, "direction {k}");
+        }
+    }
+
+    #[test]
+    fn cylinder_and_box_supports() {
+        let mut h = 0;
+        let c = Core::Cylinder { radius: 0.2, half_length: 0.5 };
+        assert_eq!(c.support(&Vec3::new(3.0, 4.0, -1.0), &mut h), Vec3::new(0.12, 0.16, -0.5));
+        let b = Core::Box { half: Vec3::new(1.0, 2.0, 3.0) };
+        assert_eq!(b.support(&Vec3::new(-1.0, 0.5, -0.1), &mut h), Vec3::new(-1.0, 2.0, -3.0));
+    }
+}
