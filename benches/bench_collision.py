@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import threading
 import time
 import warnings
 
@@ -27,6 +28,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from _common import coal_geometry, header  # noqa: E402  (header: CPU, SIMD level, load)
+import robodyn as rd
+from robodyn import _core as rd_core
 from robodyn.collision.example_robot_data import load_panda
 
 
@@ -41,6 +44,25 @@ def per_call(f, qs, repeat):
     return float(np.median(out))
 
 
+def gil_free_steps(robot, Q):
+    """how many loop steps a Python thread makes while robot.distances(Q) runs (0 if it held the GIL)"""
+    count, done = [0], threading.Event()
+
+    def spin():
+        while not done.is_set():
+            count[0] += 1
+
+    th = threading.Thread(target=spin)
+    th.start()
+    time.sleep(0.01)
+    start = count[0]
+    robot.distances(Q)
+    steps = count[0] - start
+    done.set()
+    th.join()
+    return steps
+
+
 def bench(name, robot, setup, qs, free, repeat, batch):
     import pinocchio as pin
     model, data, geom, gdata = setup
@@ -50,18 +72,25 @@ def bench(name, robot, setup, qs, free, repeat, batch):
     t_rdb = per_call(lambda q: robot.in_collision(q), free, repeat)
     t_pinb = per_call(lambda q: pin.computeCollisions(model, data, geom, gdata, q, True), free, repeat)
     t_jac = per_call(lambda q: robot.distance_jacobian(q), qs, repeat)
+    # the same call with no pairs: what the binding, forward kinematics and the poses cost
+    bare = robot.collision._core.with_obstacles(robot, rd_core.CollisionModel())
+    bare.set_pairs([])
+    t_bare = per_call(lambda q: rd.collision.DistanceResult._from_raw(bare.distances(robot, q), []), qs, repeat)
     print(f"\n{name}: {len(geom.geometryObjects)} objects, {P} pairs")
     print(f"  all pair distances   robodyn {t_rd * 1e6:8.1f} us   pin+coal {t_pin * 1e6:8.1f} us   ratio {t_rd / t_pin:.3f}x")
     print(f"  boolean check (free) robodyn {t_rdb * 1e6:8.1f} us   pin+coal {t_pinb * 1e6:8.1f} us   ratio {t_rdb / t_pinb:.3f}x")
     print(f"  distance Jacobian    robodyn {t_jac * 1e6:8.1f} us   = {t_jac / t_rd:.2f}x one distance evaluation")
+    print(f"  of robodyn's {t_rd * 1e6:.1f} us, {t_bare * 1e6:.1f} us ({100 * t_bare / t_rd:.0f} %) are the Python call,"
+          f" forward kinematics and object poses (the same call with no pairs)")
     if batch:
         Q = np.random.default_rng(7).uniform(-1, 1, (batch, 9)) * 0.8
         Q[:, 7:] = 0.02
         t = time.perf_counter()
         robot.distances(Q)
         tb = (time.perf_counter() - t) / batch
-        print(f"  batch of {batch}: robodyn {tb * 1e6:8.2f} us per configuration (rayon, {os.cpu_count()} threads)"
-              f" = {tb / t_pin:.3f}x pin+coal's per-configuration loop")
+        print(f"  batch of {batch}: robodyn {tb * 1e6:8.2f} us per configuration, {1 / tb:,.0f} configurations/s"
+              f" (rayon, {os.cpu_count()} threads, GIL released) = {tb / t_pin:.3f}x pin+coal's per-configuration loop")
+        print(f"  GIL released during a batch: a Python thread ran {gil_free_steps(robot, Q[:10_000]):,} loop steps meanwhile")
 
 
 def main():

@@ -56,22 +56,33 @@ fn make_shape(kind: &str, params: &[f64], points: Option<&Bound<'_, PyAny>>) -> 
 }
 
 impl PyCollisionModel {
-    /// one configuration the fast way: this thread's Data (no allocation), q read in place, the
-    /// answer `f` writes into a new array of `dims` (a float for no dims); None when q needs the
-    /// general path (a batch, a list, values to check and report)
-    fn single<'py>(&self, py: Python<'py>, model: &PyModel, q: &Bound<'py, PyAny>, dims: &[usize], f: impl FnOnce(&Model, &mut Data, &GeometryModel, &[f64], &mut [f64]) -> robodyn::Result<()>) -> PyResult<Option<Bound<'py, PyAny>>> {
-        let mut lease = model.lease()?;
-        let (m, data) = lease.split();
-        let Some(qs) = fast_q(q, m, model.enforce()) else { return Ok(None) };
-        let g = self.checked(m)?;
-        if dims.is_empty() {
-            let mut o = [0.0];
-            f(m, data, &g, qs, &mut o).map_err(err)?;
-            return Ok(Some(o[0].into_pyobject(py)?.into_any()));
+    /// `f` at q into an array of `dims` per configuration (a float for no dims), a batch in
+    /// parallel without the GIL; one configuration the fast way where it can: this thread's Data
+    /// (no allocation), q read in place (a list, or values to check and report, go the general way)
+    fn answer<'py, F>(&self, py: Python<'py>, model: &PyModel, q: &Bound<'py, PyAny>, dims: &[usize], f: F) -> PyResult<Bound<'py, PyAny>>
+    where
+        F: Fn(&Model, &mut Data, &GeometryModel, &[f64], &mut [f64]) -> robodyn::Result<()> + Sync,
+    {
+        {
+            let mut lease = model.lease()?;
+            let (m, data) = lease.split();
+            if let Some(qs) = fast_q(q, m, model.enforce()) {
+                let g = self.checked(m)?;
+                if dims.is_empty() {
+                    let mut o = [0.0];
+                    f(m, data, &g, qs, &mut o).map_err(err)?;
+                    return Ok(o[0].into_pyobject(py)?.into_any());
+                }
+                let (arr, o) = new_raw(py, dims)?;
+                f(m, data, &g, qs, o).map_err(err)?;
+                return Ok(arr);
+            }
         }
-        let (arr, o) = new_raw(py, dims)?;
-        f(m, data, &g, qs, o).map_err(err)?;
-        Ok(Some(arr))
+        let m = model.model()?;
+        let g = self.checked(&m)?;
+        let arr = as_array(q, "q")?;
+        let qi = model.q_rows(&arr, "q", &m)?;
+        convert::run(py, &m, qi.rows, dims, None, &[Some(&qi)], |mm, d, k, o| f(mm, d, &g, qi.row(k), o))
     }
 
     /// check that the objects' bodies exist in `model` (the robot may have been rebuilt)
@@ -188,14 +199,7 @@ impl PyCollisionModel {
         guarded("distances", || {
             let p = self.inner.pairs.len();
             let one = |m: &Model, d: &mut Data, g: &GeometryModel, qs: &[f64], o: &mut [f64]| WORK.with_borrow_mut(|(poses, _)| compute_distances(m, d, g, qs, poses, o));
-            if let Some(r) = self.single(py, model, q, &[p, DISTANCE_LEN], one)? {
-                return Ok(r);
-            }
-            let m = model.model()?;
-            let g = self.checked(&m)?;
-            let arr = as_array(q, "q")?;
-            let qi = model.q_rows(&arr, "q", &m)?;
-            convert::run(py, &m, qi.rows, &[p, DISTANCE_LEN], None, &[Some(&qi)], |mm, d, k, o| one(mm, d, &g, qi.row(k), o))
+            self.answer(py, model, q, &[p, DISTANCE_LEN], one)
         })
     }
 
@@ -211,15 +215,7 @@ impl PyCollisionModel {
                 o[0] = hit.map_or(-1.0, |h| h as f64);
                 Ok(())
             };
-            if let Some(r) = self.single(py, model, q, &[], one)? {
-                return Ok(r);
-            }
-            let m = model.model()?;
-            let g = self.checked(&m)?;
-            let arr = as_array(q, "q")?;
-            let qi = model.q_rows(&arr, "q", &m)?;
-            let r = convert::run(py, &m, qi.rows, &[], None, &[Some(&qi)], |mm, d, k, o| one(mm, d, &g, qi.row(k), o))?;
-            Ok(r)
+            self.answer(py, model, q, &[], one)
         })
     }
 
@@ -236,14 +232,7 @@ impl PyCollisionModel {
                 })
             };
             let n = model.lease()?.model().nv();
-            if let Some(r) = self.single(py, model, q, &[p, n], rows)? {
-                return Ok(r);
-            }
-            let m = model.model()?;
-            let g = self.checked(&m)?;
-            let arr = as_array(q, "q")?;
-            let qi = model.q_rows(&arr, "q", &m)?;
-            convert::run(py, &m, qi.rows, &[p, n], None, &[Some(&qi)], |mm, d, k, o| rows(mm, d, &g, qi.row(k), o))
+            self.answer(py, model, q, &[p, n], rows)
         })
     }
 

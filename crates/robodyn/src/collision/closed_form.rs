@@ -75,7 +75,7 @@ pub fn swept_balls(a0: &Vec3, a1: &Vec3, ra: f64, b0: &Vec3, b1: &Vec3, rb: f64)
 /// half_length], nearest to `c` (all in the cylinder's frame), and whether `c` is inside
 /// (then the nearest of the side and the two end faces)
 pub fn cylinder_boundary_point(c: &Vec3, radius: f64, half_length: f64) -> (Vec3, bool) {
-    let rho = c.x.hypot(c.y);
+    let rho = (c.x * c.x + c.y * c.y).sqrt();
     // the radial direction (any for a point on the axis)
     let (ux, uy) = if rho > 0.0 { (c.x / rho, c.y / rho) } else { (1.0, 0.0) };
     if rho <= radius && c.z.abs() <= half_length {

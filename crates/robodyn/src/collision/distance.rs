@@ -12,11 +12,13 @@
 //! - the rest (and those cylinder pairs whose closest points are on a rim or an end face): our
 //!   GJK on the cores (`gjk`), to a duality gap of 1e-12 m, so far pairs get their exact
 //!   distance too (no cut-off), started from the capsules' closest points where there are some;
-//! - cores that overlap: parry3d-f64's EPA (`query::contact`) for the penetration depth, or for a
-//!   sphere whose centre is inside a hull that centre's nearest boundary point.
+//! - cores that overlap: our EPA (`gjk::epa_penetration`) for the penetration depth, to 1e-9 m
+//!   (parry3d-f64's `query::contact` where GJK ended on touching cores or EPA's polytope
+//!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
+//!   point.
 use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
 use crate::collision::geometry::GeometryModel;
-use crate::collision::gjk::{gjk_closer_than, gjk_distance, Gjk};
+use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_distance, Gjk};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
 use crate::collision::support::Core;
 use parry3d_f64::math::Pose;
@@ -29,6 +31,10 @@ use crate::model::Model;
 
 /// GJK's stopping tolerance [m]: the duality gap, which bounds the distance's error
 pub const GJK_TOLERANCE: f64 = 1e-12;
+
+/// EPA's stopping tolerance [m]: the gap between the polytope's nearest face and the support
+/// point beyond it, which bounds the depth's error (coal's EPA stops at 1e-6)
+pub const EPA_TOLERANCE: f64 = 1e-9;
 
 /// floats per pair in a flat result: distance, p_a (3), p_b (3), normal (3)
 pub const DISTANCE_LEN: usize = 10;
@@ -202,7 +208,7 @@ fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Re
 }
 
 /// the penetration of shapes whose cores overlap: a sphere's centre inside a hull leaves through
-/// its nearest boundary point (parry's projection); the others by parry's EPA
+/// its nearest boundary point (parry's projection); the others by EPA
 fn penetration(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance> {
     if let (ShapeKind::Sphere { radius }, Some(gb)) = (&a.kind, b.parry()) {
         return Ok(sphere_in_parry_shape(*radius, &xa.p, gb, &b.parry_frame(xb)).swapped());
@@ -210,6 +216,15 @@ fn penetration(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance>
     if let (ShapeKind::Sphere { radius }, Some(ga)) = (&b.kind, a.parry()) {
         return Ok(sphere_in_parry_shape(*radius, &xb.p, ga, &a.parry_frame(xa)));
     }
+    // our EPA from GJK's tetrahedron; the cores grown by their radii along the normal
+    let (r_ab, p_ab) = relative(xa, xb);
+    let v0 = first_direction(a, xa, b, &r_ab, &p_ab, None);
+    if let Some((depth, pa, pb, n)) = epa_penetration(a.core(), b.core(), &r_ab, &p_ab, &v0, EPA_TOLERANCE) {
+        let (ma, mb) = (a.margin(), b.margin());
+        let world = |p: Vec3| xa.p + xa.r * p;
+        return Ok(PairDistance { distance: -depth - ma - mb, p_a: world(pa + n * ma), p_b: world(pb - n * mb), normal: xa.r * n });
+    }
+    // touching cores, or a polytope EPA could not grow: parry's EPA
     let (Some(ga), Some(gb)) = (a.parry(), b.parry()) else {
         return Err(Error::OutOfRange { what: "collision pair".into(), detail: format!("no narrow phase for {:?} and {:?}", a.kind, b.kind) });
     };
@@ -339,6 +354,14 @@ mod tests {
             assert!((r.distance - reference).abs() < 1e-5, "{} vs parry {}", r.distance, reference);
         } else {
             assert!(reference < 1e-6, "{:?} {:?}: d {} vs parry {}", a.kind, b.kind, r.distance, reference);
+        }
+        if r.distance < -1e-6 {
+            // penetration: parry's EPA agrees, and B moved along the normal by the depth touches A
+            let c = parry3d_f64::query::contact(&a.parry_frame(&xa), a.parry().unwrap().0.as_ref(), &b.parry_frame(&xb), b.parry().unwrap().0.as_ref(), f64::MAX).unwrap().unwrap();
+            assert!((r.distance - c.dist).abs() < 1e-5, "{:?} {:?}: depth {} vs parry {}", a.kind, b.kind, r.distance, c.dist);
+            let moved = Se3::new(xb.r, xb.p + r.normal * (1e-7 - r.distance));
+            let after = pair_distance(&a, &xa, &b, &moved).unwrap().distance;
+            assert!(after > 0.0 && after < 2e-7, "{:?} {:?}: {} after moving out by the depth", a.kind, b.kind, after);
         }
         // the boolean check agrees with the distance
         for margin in [0.0, 0.05, 0.3] {

@@ -26,6 +26,8 @@ pub enum Gjk {
         p_b: Vec3,
         /// upper minus lower bound of the distance [m]
         gap: f64,
+        /// support points taken
+        iterations: usize,
     },
     /// the cores touch or overlap (distance below 1e-10 m)
     Overlapping,
@@ -204,23 +206,34 @@ pub fn gjk_closer_than(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
 
 /// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t
 fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
+    run_with(a, b, r_ab, p_ab, v0, tol, decide).0
+}
+
+/// B's support point in A's frame, with A's: a vertex of the Minkowski difference
+#[inline]
+fn cso(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb: &mut u32) -> Vertex {
+    let pa = a.support(d, ha);
+    let pb = p_ab + r_ab * b.support(&(r_ab.tr_mul(&(-d))), hb);
+    Vertex { w: pa - pb, a: pa, b: pb }
+}
+
+/// GJK, with its last simplex (a tetrahedron holding the origin when the cores overlap)
+fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
     let (mut ha, mut hb) = (0u32, 0u32);
-    let mut support = |d: &Vec3| {
-        let pa = a.support(d, &mut ha);
-        let pb = p_ab + r_ab * b.support(&(r_ab.tr_mul(&(-d))), &mut hb);
-        Vertex { w: pa - pb, a: pa, b: pb }
-    };
+    let mut support = |d: &Vec3| cso(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
     let mut vv = f64::INFINITY;
     let mut gap = f64::INFINITY;
-    for _ in 0..MAX_ITERATIONS {
+    let mut it = 0;
+    while it < MAX_ITERATIONS {
+        it += 1;
         let x = support(&-v);
         // a separating plane: the distance is at least v.w/|v|
         if let Some(t) = decide {
             let n = v.norm();
             if v.dot(&x.w) >= t * n {
-                return Gjk::Separated { distance: vv.sqrt().max(t), p_a: x.a, p_b: x.b, gap: f64::INFINITY };
+                return (Gjk::Separated { distance: vv.sqrt().max(t), p_a: x.a, p_b: x.b, gap: f64::INFINITY, iterations: it }, s);
             }
         }
         if s.n > 0 {
@@ -233,10 +246,11 @@ fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide
         let before = s;
         s.v[s.n] = x;
         s.n += 1;
-        let Some(next) = s.reduce() else { return Gjk::Overlapping };
+        let full = s;
+        let Some(next) = s.reduce() else { return (Gjk::Overlapping, full) };
         let nn = next.norm_squared();
         if nn <= OVERLAP * OVERLAP {
-            return Gjk::Overlapping;
+            return (Gjk::Overlapping, full);
         }
         // rounding: no strict progress, keep the previous simplex
         if nn >= vv {
@@ -251,8 +265,114 @@ fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide
         }
     }
     let (p_a, p_b) = s.witnesses();
-    Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: gap.max(0.0) }
+    (Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: gap.max(0.0), iterations: it }, s)
 }
+
+/// EPA's most vertices and faces (a stack buffer; past them the caller falls back to parry)
+const EPA_VERTICES: usize = 80;
+const EPA_FACES: usize = 2 * EPA_VERTICES;
+
+/// a face of EPA's polytope: vertex indexes (counter-clockwise seen from outside), outward unit
+/// normal and distance from the origin
+#[derive(Clone, Copy, Debug, Default)]
+struct Face {
+    v: [usize; 3],
+    n: Vec3,
+    d: f64,
+}
+
+/// the face through vertices `v` of `w` (None when it has no area)
+#[inline]
+fn face(w: &[Vertex], v: [usize; 3]) -> Option<Face> {
+    let n = (w[v[1]].w - w[v[0]].w).cross(&(w[v[2]].w - w[v[0]].w));
+    let l = n.norm();
+    if !(l > 1e-300) {
+        return None;
+    }
+    let n = n / l;
+    Some(Face { v, n, d: n.dot(&w[v[0]].w) })
+}
+
+/// the penetration of two overlapping cores by EPA (the expanding polytope, van den Bergen
+/// 2003, sect. 4.3.8) from GJK's tetrahedron, stopped when the depth is known to `tol` [m]:
+/// (depth >= 0, witness on A, witness on B, unit normal along which B leaves A), A's frame.
+/// None where GJK ended on a smaller simplex (touching cores) or the polytope degenerates or
+/// outgrows its buffer: the caller then asks parry.
+pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
+    let (Gjk::Overlapping, s) = run_with(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
+    if s.n != 4 {
+        return None;
+    }
+    let mut w = [Vertex::default(); EPA_VERTICES];
+    w[..4].copy_from_slice(&s.v);
+    let mut nw = 4;
+    let mut faces = [Face::default(); EPA_FACES];
+    let mut nf = 0;
+    // the tetrahedron's faces, turned outward
+    let centre = (w[0].w + w[1].w + w[2].w + w[3].w) / 4.0;
+    for v in [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]] {
+        let mut f = face(&w, v)?;
+        if f.n.dot(&(w[v[0]].w - centre)) < 0.0 {
+            f = face(&w, [v[0], v[2], v[1]])?;
+        }
+        faces[nf] = f;
+        nf += 1;
+    }
+    let (mut ha, mut hb) = (0u32, 0u32);
+    for _ in 0..EPA_VERTICES {
+        // the face nearest the origin, and the support point beyond it
+        let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;
+        let best = faces[k];
+        let x = cso(a, b, r_ab, p_ab, &best.n, &mut ha, &mut hb);
+        if x.w.dot(&best.n) - best.d <= tol || nw == EPA_VERTICES {
+            if nw == EPA_VERTICES && x.w.dot(&best.n) - best.d > tol {
+                return None;
+            }
+            // the origin's projection on that face, in barycentric weights
+            let l = triangle_weights(&(w[best.v[0]].w - best.n * best.d), &(w[best.v[1]].w - best.n * best.d), &(w[best.v[2]].w - best.n * best.d));
+            let pa: Vec3 = (0..3).map(|i| w[best.v[i]].a * l[i]).sum();
+            let pb: Vec3 = (0..3).map(|i| w[best.v[i]].b * l[i]).sum();
+            return Some((best.d.max(0.0), pa, pb, best.n));
+        }
+        // the faces the new point sees go; the edges between a gone face and a kept one (the
+        // horizon) are joined to the new point
+        w[nw] = x;
+        let mut horizon = [[0usize; 2]; EPA_FACES];
+        let mut nh = 0;
+        let mut kept = 0;
+        for i in 0..nf {
+            let f = faces[i];
+            if f.n.dot(&(x.w - w[f.v[0]].w)) > 0.0 {
+                for e in [[f.v[0], f.v[1]], [f.v[1], f.v[2]], [f.v[2], f.v[0]]] {
+                    // an edge seen from both of its faces is inside the hole
+                    if let Some(j) = (0..nh).find(|&j| horizon[j] == [e[1], e[0]]) {
+                        horizon[j] = horizon[nh - 1];
+                        nh -= 1;
+                    } else {
+                        horizon[nh] = e;
+                        nh += 1;
+                    }
+                }
+            } else {
+                faces[kept] = f;
+                kept += 1;
+            }
+        }
+        nf = kept;
+        if nh == 0 || nf + nh > EPA_FACES {
+            return None;
+        }
+        for e in &horizon[..nh] {
+            faces[nf] = face(&w, [e[0], e[1], nw])?;
+            nf += 1;
+        }
+        nw += 1;
+    }
+    None
+}
+
+/// GJK's tolerance when it only has to find the tetrahedron for EPA
+const GJK_FOR_EPA: f64 = 1e-12;
 
 #[cfg(test)]
 mod tests {

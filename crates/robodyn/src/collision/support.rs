@@ -112,7 +112,7 @@ impl Core {
             Core::Point | Core::None => Vec3::zeros(),
             Core::Segment { half_length } => Vec3::new(0.0, 0.0, signed(*half_length, u.z)),
             Core::Cylinder { radius, half_length } => {
-                let l = u.x.hypot(u.y);
+                let l = (u.x * u.x + u.y * u.y).sqrt();
                 let z = signed(*half_length, u.z);
                 if l > 0.0 {
                     let k = radius / l;
