@@ -137,22 +137,37 @@ def _world_pose(robot, i, q):
     return T @ np.array(c.placements[i]).reshape(4, 4)
 
 
+def _vertices(robot, i, q):
+    """world vertices of polytope object i (a hull's points, a box's corners)"""
+    c = robot.collision._core
+    kind, size, pts = c.shapes[i]
+    P = np.array(pts) if kind == "convex" else np.array(np.meshgrid(*[[-s / 2, s / 2] for s in size])).reshape(3, -1).T
+    T = _world_pose(robot, i, q)
+    return P @ T[:3, :3].T + T[:3, 3]
+
+
 def test_convex_hulls_equal_coal():
     # panda.urdf's STL meshes as convex hulls (a HullWarning per file), coal on the same hulls
     robot = load_panda(meshes=True)
     with pytest.warns(rd.collision.HullWarning):
         robot.collision
     setup = _pin_setup(robot, meshes=True)
+    pairs = robot.collision._core.pairs
     for q in _configs(3, seed=5):
         d, *_ = _coal(setup, q)
         r = robot.distances(q)
         sep = d > 1e-4
         assert sep.sum() > 10
-        # nearly all pairs agree to 1e-12; the worst hull-hull pair seen differs by 1.1e-6 m
-        # (parry's GJK point projection on polyhedra stops at a relative tolerance)
-        err = np.abs(r.distance[sep] - d[sep])
-        assert np.median(err) < 1e-9
-        assert err.max() < 2e-6
+        # ours is exact: the plane of the normal separates the vertices by the distance itself
+        for k in np.where(sep)[0]:
+            A, B = _vertices(robot, pairs[k][0], q), _vertices(robot, pairs[k][1], q)
+            lower = (B @ r.normal[k]).min() - (A @ r.normal[k]).max()
+            assert abs(r.distance[k] - lower) < 1e-9
+        # nearly all pairs agree with coal to 1e-9; where not, coal's is the larger (by up to
+        # 2.5e-5 m seen over 50 configurations): its GJK on hulls stopped short of the optimum
+        err = r.distance[sep] - d[sep]
+        assert np.median(np.abs(err)) < 1e-9
+        assert err.max() < 1e-9 and err.min() > -1e-4
 
 
 def _rot(R):

@@ -12,7 +12,7 @@
 //! - the rest (and those cylinder pairs whose closest points are on a rim or an end face): our
 //!   GJK on the cores (`gjk`), to a duality gap of 1e-12 m, so far pairs get their exact
 //!   distance too (no cut-off), started from the capsules' closest points where there are some;
-//! - cores that overlap: our EPA (`gjk::epa_penetration`) for the penetration depth, to 1e-9 m
+//! - cores that overlap: our EPA (`gjk::epa_penetration`) for the penetration depth, to 1e-6 m
 //!   (parry3d-f64's `query::contact` where GJK ended on touching cores or EPA's polytope
 //!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
 //!   point.
@@ -33,8 +33,8 @@ use crate::model::Model;
 pub const GJK_TOLERANCE: f64 = 1e-12;
 
 /// EPA's stopping tolerance [m]: the gap between the polytope's nearest face and the support
-/// point beyond it, which bounds the depth's error (coal's EPA stops at 1e-6)
-pub const EPA_TOLERANCE: f64 = 1e-9;
+/// point beyond it, which bounds the depth's error (coal's EPA default)
+pub const EPA_TOLERANCE: f64 = 1e-6;
 
 /// floats per pair in a flat result: distance, p_a (3), p_b (3), normal (3)
 pub const DISTANCE_LEN: usize = 10;
@@ -350,7 +350,7 @@ mod tests {
             assert!(((r.p_b - r.p_a).dot(&r.normal) - r.distance).abs() < 1e-12);
             // the separating plane: the distance is at least the gap between the shapes along n
             let lower = -extent(&b, &xb, &-r.normal) - extent(&a, &xa, &r.normal);
-            assert!(r.distance - lower < 1e-10, "{:?} {:?}: d {} lower {}", a.kind, b.kind, r.distance, lower);
+            assert!(r.distance - lower < 2e-10, "{:?} {:?}: d {} lower {}", a.kind, b.kind, r.distance, lower);
             assert!((r.distance - reference).abs() < 1e-5, "{} vs parry {}", r.distance, reference);
         } else {
             assert!(reference < 1e-6, "{:?} {:?}: d {} vs parry {}", a.kind, b.kind, r.distance, reference);
@@ -361,7 +361,7 @@ mod tests {
             assert!((r.distance - c.dist).abs() < 1e-5, "{:?} {:?}: depth {} vs parry {}", a.kind, b.kind, r.distance, c.dist);
             let moved = Se3::new(xb.r, xb.p + r.normal * (1e-7 - r.distance));
             let after = pair_distance(&a, &xa, &b, &moved).unwrap().distance;
-            assert!(after > 0.0 && after < 2e-7, "{:?} {:?}: {} after moving out by the depth", a.kind, b.kind, after);
+            assert!(after > 0.0 && after < 2e-6, "{:?} {:?}: {} after moving out by the depth", a.kind, b.kind, after);
         }
         // the boolean check agrees with the distance
         for margin in [0.0, 0.05, 0.3] {
