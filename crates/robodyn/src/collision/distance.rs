@@ -359,9 +359,10 @@ mod tests {
             // penetration: parry's EPA agrees, and B moved along the normal by the depth touches A
             let c = parry3d_f64::query::contact(&a.parry_frame(&xa), a.parry().unwrap().0.as_ref(), &b.parry_frame(&xb), b.parry().unwrap().0.as_ref(), f64::MAX).unwrap().unwrap();
             assert!((r.distance - c.dist).abs() < 1e-5, "{:?} {:?}: depth {} vs parry {}", a.kind, b.kind, r.distance, c.dist);
-            let moved = Se3::new(xb.r, xb.p + r.normal * (1e-7 - r.distance));
+            // (EPA's depth is a lower bound within EPA_TOLERANCE: moved out by it and 2e-6 m more)
+            let moved = Se3::new(xb.r, xb.p + r.normal * (2e-6 - r.distance));
             let after = pair_distance(&a, &xa, &b, &moved).unwrap().distance;
-            assert!(after > 0.0 && after < 2e-6, "{:?} {:?}: {} after moving out by the depth", a.kind, b.kind, after);
+            assert!(after > 0.0 && after < 3e-6, "{:?} {:?}: {} after moving out by the depth", a.kind, b.kind, after);
         }
         // the boolean check agrees with the distance
         for margin in [0.0, 0.05, 0.3] {
