@@ -20,40 +20,17 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import threading
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from _common import header  # noqa: E402  (CPU, SIMD level, load: every benchmark's first line)
+from _common import coal_geometry, header  # noqa: E402  (header: CPU, SIMD level, load)
 import robodyn as rd
-
-
-def panda_dir() -> Path:
-    for p in map(Path, sys.path):
-        d = p / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / "panda_description"
-        if d.is_dir():
-            return d
-    raise SystemExit("needs example-robot-data (pip install '.[bench]')")
-
-
-def pin_setup(robot, urdf, share, convex=False):
-    import pinocchio as pin
-    model = pin.buildModelFromUrdf(str(urdf))
-    geom = pin.buildGeomFromUrdf(model, str(urdf), pin.COLLISION, package_dirs=[str(share)])
-    if convex:
-        for go in [g for g in geom.geometryObjects if hasattr(g.geometry, "buildConvexRepresentation")]:
-            go.geometry.buildConvexRepresentation(False)
-            go.geometry = go.geometry.convex
-    idx = {o.name: i for i, o in enumerate(geom.geometryObjects)}
-    for a, b in robot.collision_pairs:
-        geom.addCollisionPair(pin.CollisionPair(idx[a], idx[b]))
-    gdata = pin.GeometryData(geom)
-    for k in range(len(gdata.distanceRequests)):
-        gdata.distanceRequests[k].gjk_tolerance = 1e-9
-    return model, pin.Data(model), geom, gdata
+from robodyn import _core as rd_core
+from robodyn.collision.example_robot_data import load_panda
 
 
 def per_call(f, qs, repeat):
@@ -67,6 +44,25 @@ def per_call(f, qs, repeat):
     return float(np.median(out))
 
 
+def gil_free_steps(robot, Q):
+    """how many loop steps a Python thread makes while robot.distances(Q) runs (0 if it held the GIL)"""
+    count, done = [0], threading.Event()
+
+    def spin():
+        while not done.is_set():
+            count[0] += 1
+
+    th = threading.Thread(target=spin)
+    th.start()
+    time.sleep(0.01)
+    start = count[0]
+    robot.distances(Q)
+    steps = count[0] - start
+    done.set()
+    th.join()
+    return steps
+
+
 def bench(name, robot, setup, qs, free, repeat, batch):
     import pinocchio as pin
     model, data, geom, gdata = setup
@@ -76,18 +72,25 @@ def bench(name, robot, setup, qs, free, repeat, batch):
     t_rdb = per_call(lambda q: robot.in_collision(q), free, repeat)
     t_pinb = per_call(lambda q: pin.computeCollisions(model, data, geom, gdata, q, True), free, repeat)
     t_jac = per_call(lambda q: robot.distance_jacobian(q), qs, repeat)
+    # the same call with no pairs: what the binding, forward kinematics and the poses cost
+    bare = robot.collision._core.with_obstacles(robot, rd_core.CollisionModel())
+    bare.set_pairs([])
+    t_bare = per_call(lambda q: rd.collision.DistanceResult._from_raw(bare.distances(robot, q), []), qs, repeat)
     print(f"\n{name}: {len(geom.geometryObjects)} objects, {P} pairs")
     print(f"  all pair distances   robodyn {t_rd * 1e6:8.1f} us   pin+coal {t_pin * 1e6:8.1f} us   ratio {t_rd / t_pin:.3f}x")
     print(f"  boolean check (free) robodyn {t_rdb * 1e6:8.1f} us   pin+coal {t_pinb * 1e6:8.1f} us   ratio {t_rdb / t_pinb:.3f}x")
     print(f"  distance Jacobian    robodyn {t_jac * 1e6:8.1f} us   = {t_jac / t_rd:.2f}x one distance evaluation")
+    print(f"  of robodyn's {t_rd * 1e6:.1f} us, {t_bare * 1e6:.1f} us ({100 * t_bare / t_rd:.0f} %) are the Python call,"
+          f" forward kinematics and object poses (the same call with no pairs)")
     if batch:
         Q = np.random.default_rng(7).uniform(-1, 1, (batch, 9)) * 0.8
         Q[:, 7:] = 0.02
         t = time.perf_counter()
         robot.distances(Q)
         tb = (time.perf_counter() - t) / batch
-        print(f"  batch of {batch}: robodyn {tb * 1e6:8.2f} us per configuration (rayon, {os.cpu_count()} threads)"
-              f" = {tb / t_pin:.3f}x pin+coal's per-configuration loop")
+        print(f"  batch of {batch}: robodyn {tb * 1e6:8.2f} us per configuration, {1 / tb:,.0f} configurations/s"
+              f" (rayon, {os.cpu_count()} threads, GIL released) = {tb / t_pin:.3f}x pin+coal's per-configuration loop")
+        print(f"  GIL released during a batch: a Python thread ran {gil_free_steps(robot, Q[:10_000]):,} loop steps meanwhile")
 
 
 def main():
@@ -96,22 +99,21 @@ def main():
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
     print(header())
-    d = panda_dir()
-    share = d.parents[2]
     n_q, repeat, batch = (50, 3, 10_000) if a.quick else (200, a.repeat, 100_000)
     print(f"CPU: {os.cpu_count()} cores; load (uptime): {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     rng = np.random.default_rng(0)
-    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf")
+    robot = load_panda()
     qs = rng.uniform(-1, 1, (n_q, 9)) * 0.8
     qs[:, 7:] = 0.02
     free = [q for q in rng.uniform(-1, 1, (20 * n_q, 9)) * 0.8 if not robot.in_collision(np.r_[q[:7], 0.02, 0.02])][:n_q]
     free = [np.r_[q[:7], 0.02, 0.02] for q in free]
-    bench("panda_collision.urdf (spheres, cylinders)", robot, pin_setup(robot, d / "urdf/panda_collision.urdf", share), qs, free, repeat, batch)
+    bench("panda_collision.urdf (spheres, cylinders)", robot, coal_geometry(robot), qs, free, repeat, batch)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        hull = rd.Robot.from_urdf(d / "urdf/panda.urdf", srdf=d / "srdf/panda.srdf", package_dirs=[share])
+        hull = load_panda(meshes=True)
+        hull.collision
     free_h = [q for q in free if not hull.in_collision(q)] or free
-    bench("panda.urdf STL meshes as convex hulls", hull, pin_setup(hull, d / "urdf/panda.urdf", share, convex=True), qs, free_h, repeat, 0)
+    bench("panda.urdf STL meshes as convex hulls", hull, coal_geometry(hull, meshes=True), qs, free_h, repeat, 0)
 
 
 if __name__ == "__main__":
