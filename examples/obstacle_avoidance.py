@@ -11,21 +11,11 @@ its obstacle task (below the tool task, inside the Rust loop). Writes obstacle_a
 """
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 
 import robodyn as rd
 from robodyn.collision.avoidance import track_line
-
-
-def panda_dir() -> Path:
-    for p in map(Path, sys.path):
-        d = p / "cmeel.prefix" / "share" / "example-robot-data" / "robots" / "panda_description"
-        if d.is_dir():
-            return d
-    raise SystemExit("needs example-robot-data (pip install example-robot-data)")
+from robodyn.collision.example_robot_data import load_panda
 
 
 Q0 = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])   # the ready pose
@@ -33,8 +23,10 @@ Q0 = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])   # the ready pose
 
 def setup():
     """the Panda with its collision model, and the scene with the ball by the elbow"""
-    d = panda_dir()
-    robot = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    try:
+        robot = load_panda(tip_link="panda_hand")          # example-robot-data's collision model
+    except rd.ModelError as e:
+        raise SystemExit(str(e)) from None
     scene = rd.collision.Scene()
     scene.add("ball", rd.collision.Sphere(0.05), [0.1, 0.0, 0.85])
     return robot, scene

@@ -4,9 +4,7 @@ robots rebuilt from others keeping their collision geometry."""
 from __future__ import annotations
 
 import pickle
-import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,8 +12,7 @@ import pytest
 import robodyn as rd
 import robodyn.trajectory as rt
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples"))
-from obstacle_avoidance import panda_dir  # noqa: E402
+from robodyn.collision.example_robot_data import load_panda
 
 Q_READY = np.array([0, -0.785, 0, -2.356, 0, 1.571, 0.785])
 BALL = [0.1, 0.0, 0.85]   # where the Panda's forearm passes when the tool moves 0.2 m along x
@@ -23,8 +20,7 @@ BALL = [0.1, 0.0, 0.85]   # where the Panda's forearm passes when the tool moves
 
 @pytest.fixture(scope="module")
 def panda():
-    d = panda_dir()
-    return rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    return load_panda(tip_link="panda_hand")
 
 
 @pytest.fixture()
@@ -173,8 +169,7 @@ def test_rebuilt_robots_keep_their_collision_geometry(edit):
 
 
 def test_rebuilt_urdf_robot_keeps_its_unread_geometry(panda):
-    d = panda_dir()
-    fresh = rd.Robot.from_urdf(d / "urdf/panda_collision.urdf", srdf=d / "srdf/panda.srdf", tip_link="panda_hand")
+    fresh = load_panda(tip_link="panda_hand")
     heavy = fresh.with_payload(0.5)
     assert heavy.collision_pairs == panda.collision_pairs and len(heavy.collision) == len(panda.collision) > 30
     assert np.allclose(heavy.distances(Q_READY).distance, panda.distances(Q_READY).distance, atol=1e-12)
