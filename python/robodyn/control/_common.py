@@ -25,7 +25,19 @@ ControlError.__module__ = "robodyn.control"
 class ClearanceWarning(UserWarning):
     """A controller with an obstacle task let a collision pair come closer than its safety
     distance (the tool task left too little null-space motion): the warning names the time,
-    the pair and the distance; ``SimResult.clearance_kept`` is False."""
+    the pair and the distance; ``SimResult.clearance_kept`` is False. A UserWarning, so the
+    usual filters turn it into an error where a collision must stop the run.
+
+    >>> import warnings
+    >>> from robodyn.control import ClearanceWarning
+    >>> with warnings.catch_warnings():
+    ...     warnings.simplefilter("error", ClearanceWarning)      # a collision stops the script
+    ...     try:
+    ...         warnings.warn("t = 1.2 s: link4 - ball at 3.1 mm", ClearanceWarning)
+    ...     except ClearanceWarning as w:
+    ...         print(type(w).__name__, issubclass(ClearanceWarning, UserWarning))
+    ClearanceWarning True
+    """
 
 
 ClearanceWarning.__module__ = "robodyn.control"
