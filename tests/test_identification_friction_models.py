@@ -136,11 +136,7 @@ def test_weighted_sigmoid(simulated_panda):
 
 
 def test_stribeck_noiseless_on_a_planar_arm():
-    r = rd.models.planar2r()
-    t = np.linspace(0, 10, 3000)
-    q = np.c_[np.sin(0.9 * t), 0.8 * np.cos(1.4 * t)]
-    qd = np.c_[0.9 * np.cos(0.9 * t), -1.12 * np.sin(1.4 * t)]
-    qdd = np.c_[-0.81 * np.sin(0.9 * t), -1.568 * np.cos(1.4 * t)]
+    r, q, qd, qdd = _planar_run()
     law = friction_law("stribeck")
     c = np.array([[0.1, 0.05, 0.3, 0.2], [0.05, -0.02, 0.2, 0.1]])
     th = np.array([[0.08], [0.15]])
