@@ -136,11 +136,7 @@ def test_weighted_sigmoid(simulated_panda):
 
 
 def test_stribeck_noiseless_on_a_planar_arm():
-    r, q, qd, qdd = _planar_run()
-    law = friction_law("stribeck")
-    c = np.array([[0.1, 0.05, 0.3, 0.2], [0.05, -0.02, 0.2, 0.1]])
-    th = np.array([[0.08], [0.15]])
-    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + law.torque(qd, c, th)
+    r, q, qd, qdd, c, th, tau = _planar_stribeck_run()
     res = ident.least_squares(r, q, qd, qdd, tau, friction_model="stribeck")
     np.testing.assert_allclose(res.friction_fit.theta, th, rtol=1e-5)
     np.testing.assert_allclose(res.friction_fit.c, c, rtol=1e-5, atol=1e-8)
@@ -221,6 +217,15 @@ def test_sigmoid_lag_and_position_columns_derivatives():
         law.columns(qd, th, None, qdd)
 
 
+def _planar_stribeck_run():
+    """the planar arm's run with known Stribeck friction: (robot, q, qd, qdd, c, theta, tau)"""
+    r, q, qd, qdd = _planar_run()
+    c = np.array([[0.1, 0.05, 0.3, 0.2], [0.05, -0.02, 0.2, 0.1]])
+    th = np.array([[0.08], [0.15]])
+    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + friction_law("stribeck").torque(qd, c, th)
+    return r, q, qd, qdd, c, th, tau
+
+
 def _planar_run():
     r = rd.models.planar2r()
     t = np.linspace(0, 10, 3000)
@@ -255,16 +260,12 @@ def test_sigmoid_lag_with_position_terms_noiseless():
 def test_physically_consistent_with_stribeck():
     # the Stribeck path of physically_consistent: feasible links, Fv, Fc >= 0, vs within its bounds, the
     # friction curves and the torques of a noiseless planar arm recovered
-    r, q, qd, qdd = _planar_run()
-    law = friction_law("stribeck")
-    c = np.array([[0.1, 0.05, 0.3, 0.2], [0.05, -0.02, 0.2, 0.1]])
-    th = np.array([[0.08], [0.15]])
-    tau = r.inverse_dynamics(q, qd, qdd, friction=False, armature=False) + law.torque(qd, c, th)
+    r, q, qd, qdd, c, th, tau = _planar_stribeck_run()
     pc = ident.physically_consistent(r, q, qd, qdd, tau, friction_model="stribeck", iterations=2)
     f = pc.friction_fit
     assert pc.is_feasible() and pc.friction_model == "stribeck" and pc.parameters.shape == (20,)
     assert np.all(f.c[:, 0] >= 0) and np.all(f.c[:, 2] >= 0)
     assert np.all((f.theta >= 1e-3) & (f.theta <= 2.0))
     v = np.linspace(-1.2, 1.2, 241)[:, None] * np.ones(2)
-    np.testing.assert_allclose(f.torque(v), law.torque(v, c, th), atol=2e-3)
+    np.testing.assert_allclose(f.torque(v), friction_law("stribeck").torque(v, c, th), atol=2e-3)
     assert pc.rel_error < 1e-3 and np.linalg.norm(tau - pc.predict(q, qd, qdd)) / np.linalg.norm(tau) < 1e-3
