@@ -312,7 +312,23 @@ impl PyModel {
         dct.set_item("tool", arr(se3_to_vec(&m.tool), vec![4, 4])?)?;
         dct.set_item("tool_body", m.tool_body)?;
         dct.set_item("gravity", arr(m.gravity.iter().copied().collect(), vec![3])?)?;
+        // the root link (fixed to the base; base frame): no algorithm moves it
+        let root = &m.root_inertia;
+        dct.set_item("root_mass", root.mass)?;
+        dct.set_item("root_com", arr(root.com.iter().copied().collect(), vec![3])?)?;
+        dct.set_item("root_inertia", arr(root.i_com.transpose().iter().copied().collect(), vec![3, 3])?)?;
         Ok(dct)
+    }
+
+    /// replace the root link's inertia (mass [kg], COM (3,) [m] and inertia about the COM (3, 3)
+    /// [kg m^2], base frame), checked as a body's is; used by the Python layer's builders
+    fn _set_root_inertia(&self, mass: f64, com: &Bound<'_, PyAny>, inertia: &Bound<'_, PyAny>) -> PyResult<()> {
+        let c = vec_arg(Some(com), "root com", 3, 0.0)?;
+        let i = vec_arg(Some(inertia), "root inertia", 9, 0.0)?;
+        let root = Inertia { mass, com: Vec3::new(c[0], c[1], c[2]), i_com: mat3(&i) };
+        let m = (*self.model()?).clone().with_root_inertia(root).map_err(err)?;
+        self.set_model(m);
+        Ok(())
     }
 }
 

@@ -165,7 +165,7 @@ def _poses(tokens):
 
 def _model_vmax(robot):
     """The joint speed limits stored in the model, or None when it has none."""
-    v = np.asarray(getattr(robot, "_desc", {}).get("vmax", np.full(robot.dof, np.inf)), dtype=float)
+    v = robot.vmax
     return v if np.all(np.isfinite(v)) and np.all(v > 0) else None
 
 

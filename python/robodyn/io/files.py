@@ -27,7 +27,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from ..errors import ModelError, NonFiniteError, RangeError, UnknownNameError
-from ..robot.links import DHLink
+from ..robot.links import DHLink, _inertia_matrix
+from ..robot.editing import _root_of
 from ..spatial import check_transform
 
 __all__ = ["RobotIOMixin", "rpy_of", "FILE_FORMAT"]
@@ -95,6 +96,19 @@ def _unique(names):
     return out
 
 
+def _link_lines(name, m, c, I) -> list:
+    """A URDF ``<link>`` with its ``<inertial>`` (COM and inertia about it in the link frame),
+    or an empty link when it has no mass, COM or inertia."""
+    if m == 0.0 and not np.any(c) and not np.any(I):
+        return [f'  <link name="{name}"/>']
+    return [f'  <link name="{name}">', "    <inertial>",
+            f'      <origin xyz="{_f(c[0])} {_f(c[1])} {_f(c[2])}" rpy="0 0 0"/>',
+            f'      <mass value="{_f(m)}"/>',
+            f'      <inertia ixx="{_f(I[0, 0])}" ixy="{_f(I[0, 1])}" ixz="{_f(I[0, 2])}" '
+            f'iyy="{_f(I[1, 1])}" iyz="{_f(I[1, 2])}" izz="{_f(I[2, 2])}"/>',
+            "    </inertial>", "  </link>"]
+
+
 # --- the TOML robot file ---------------------------------------------------------------------
 
 _LINK_KEYS = {
@@ -119,7 +133,7 @@ _LINK_KEYS = {
     "flip": "true: the joint turns the other way (theta = -q + offset; d = -q + offset prismatic)",
 }
 _TOP_KEYS = ("format", "version", "name", "convention", "angle_unit", "length_unit", "mass_unit", "description",
-             "source", "gravity", "base", "tool", "configurations", "link")
+             "source", "gravity", "base", "tool", "root_link", "configurations", "link")
 _DEFAULTS = {"offset": 0.0, "mass": 0.0, "viscous": 0.0, "coulomb": 0.0, "friction_offset": 0.0, "motor_inertia": 0.0,
              "gear_ratio": 1.0, "vmax": math.inf, "taumax": math.inf}
 
@@ -249,6 +263,20 @@ def _pose_from(rd_where: str, tbl, to_rad) -> np.ndarray | None:
     return T
 
 
+def _root_link_from(where: str, tbl):
+    """The ``[root_link]`` table: (mass [kg], COM (3,) [m], inertia (3, 3) [kg m^2]) in frame 0."""
+    if tbl is None:
+        return None
+    if not isinstance(tbl, dict):
+        raise ModelError(f"{where}: expected a table with mass, com and inertia, got {tbl!r}")
+    r = _Reader(where, tbl, ("mass", "com", "inertia"))
+    m = r.num("mass", 0.0)
+    if m < 0:
+        raise ModelError(f"{where}.mass: must be >= 0, got {m}")
+    c = r.nums("com", 3, default=[0.0, 0.0, 0.0])
+    return m, np.array(c), _inertia_matrix(r.nums("inertia", 6, default=[0.0] * 6))
+
+
 class RobotIOMixin:
     """Mixed into `robodyn.Robot`: ``to_urdf``, ``save``, ``load``, ``to_toml``, ``from_toml``.
 
@@ -293,7 +321,7 @@ class RobotIOMixin:
                  f"<robot name={quoteattr(str(self.name))}>"]
         reserved = {"world", "base_link", "tool"}
         links = [f"link{i + 1}" for i in range(n)]
-        lines.append('  <link name="base_link"/>')
+        lines += _link_lines("base_link", *_root_of(d))
         base = np.asarray(d["base"], float)
         if not np.array_equal(base, np.eye(4)):
             lines.append('  <link name="world"/>')
@@ -303,16 +331,7 @@ class RobotIOMixin:
         lo, hi = d["qlim"]
         for i in range(n):
             # the body: its inertial in the body frame
-            m, c, I = float(d["mass"][i]), d["com"][i], d["inertia"][i]
-            if m == 0.0 and not np.any(c) and not np.any(I):
-                lines.append(f'  <link name="{links[i]}"/>')
-            else:
-                lines += [f'  <link name="{links[i]}">', "    <inertial>",
-                          f'      <origin xyz="{_f(c[0])} {_f(c[1])} {_f(c[2])}" rpy="0 0 0"/>',
-                          f'      <mass value="{_f(m)}"/>',
-                          f'      <inertia ixx="{_f(I[0, 0])}" ixy="{_f(I[0, 1])}" ixz="{_f(I[0, 2])}" '
-                          f'iyy="{_f(I[1, 1])}" iyz="{_f(I[1, 2])}" izz="{_f(I[2, 2])}"/>',
-                          "    </inertial>", "  </link>"]
+            lines += _link_lines(links[i], float(d["mass"][i]), d["com"][i], d["inertia"][i])
             # the joint that moves it
             p = int(d["parents"][i])
             parent = "base_link" if p < 0 else links[p]
@@ -412,6 +431,13 @@ class RobotIOMixin:
                 continue
             out += ["", f"[{key}]{'':<34} # {what}: translate xyz [m], then rotate rpy = Rz(yaw) Ry(pitch) Rx(roll) [{angle_unit}]",
                     line("xyz", [float(x) + 0.0 for x in T[:3, 3]]), line("rpy", [ang(a) for a in rpy_of(T[:3, :3])])]
+        # the root link (fixed to frame 0), when it has mass
+        m, c, I = _root_of(d)
+        if m or np.any(c) or np.any(I):
+            out += ["", f"[root_link]{'':<29} # fixed to frame 0: moves only with a robot that carries this one",
+                    line("mass", m, "kg"), line("com", [float(x) + 0.0 for x in c], "m, centre of mass in frame 0"),
+                    line("inertia", [float(x) + 0.0 for x in (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[1, 2], I[0, 2])],
+                         "kg m^2 about the COM, frame 0 axes: [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]")]
         # named configurations
         out += ["", f"[configurations]{'':<24} # revolute joints in {angle_unit}, prismatic joints in m"]
         for k, q in self.configs.items():
@@ -576,5 +602,12 @@ class RobotIOMixin:
             if not np.linalg.norm(g) <= 1e3:
                 raise ValueError(f"{where}: gravity must be a vector of at most 1000 m/s^2, got {list(g)}")
             robot.gravity = np.array(g)
+            robot._desc = robot._describe()
+        root = _root_link_from(f"{where}: root_link", top.get("root_link"))
+        if root is not None:
+            try:
+                robot._set_root_inertia(*root)
+            except ValueError as e:
+                raise ModelError(f"{where}: root_link: {e}") from None
             robot._desc = robot._describe()
         return robot

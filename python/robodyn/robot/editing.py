@@ -10,11 +10,26 @@ import numpy as np
 
 from ..errors import ModelError, RangeError, ShapeError, check_number, as_floats
 from ..spatial import check_transform
+from .links import _coulomb_of_desc
 
 #: a payload's mass [kg]: 0, or between these (a lighter one makes the inertia denormal)
 MIN_MASS, MAX_MASS = 1e-9, 1e9
 #: a payload's COM offset from the link frame [m]
 MAX_LENGTH = 1e3
+
+
+def _root_of(d):
+    """The root link of a description: (mass [kg], COM (3,) [m], inertia about the COM (3, 3)
+    [kg m^2]) in the base frame; massless for a description pickled before robodyn kept it."""
+    return (float(d.get("root_mass", 0.0)), np.asarray(d.get("root_com", np.zeros(3)), float),
+            np.asarray(d.get("root_inertia", np.zeros((3, 3))), float))
+
+
+def _install_root(core, d) -> None:
+    """Give ``core`` (a new core model) the root link of the description ``d``."""
+    m, c, I = _root_of(d)
+    if m or np.any(c) or np.any(I):
+        core._set_root_inertia(m, c, I)
 
 
 def _core_from_desc(d):
@@ -24,12 +39,49 @@ def _core_from_desc(d):
     core = _core.model_from_joints(
         d["name"], list(d["parents"]), d["joint_types"], d["axes"], d["placements"], frame_post=d["frame_post"],
         mass=d["mass"], com=d["com"], inertia=d["inertia"], qlim=d["qlim"], viscous=d["viscous"],
-        coulomb=d["coulomb"], motor_inertia=d["motor_inertia"], gear_ratio=d["gear_ratio"],
+        coulomb=_coulomb_of_desc(d), motor_inertia=d["motor_inertia"], gear_ratio=d["gear_ratio"],
         friction_offset=d["friction_offset"], vmax=d["vmax"], taumax=d["taumax"], active=list(d["active"]),
         names=list(d["names"]), base=d["base"], tool=d["tool"], tool_body=int(d["tool_body"]),
     )
     core.gravity = d["gravity"]
+    _install_root(core, d)
     return core
+
+
+def _combined(a, b):
+    """Two bodies' (mass, COM, inertia about the COM) in one frame as one body: the masses add at
+    the common COM, each inertia moved there by the parallel-axis theorem
+    I + m (|d|^2 E - d d^T), d the part's COM from the common one."""
+    (m0, c0, I0), (m1, c1, I1) = a, b
+    m = m0 + m1
+    if m <= 0:
+        return m, np.zeros(3), I0 + I1
+    c = (m0 * c0 + m1 * c1) / m
+    E = np.eye(3)
+
+    def shift(mm, dd):
+        return mm * (dd @ dd * E - np.outer(dd, dd))
+
+    return m, c, I0 + shift(m0, c0 - c) + I1 + shift(m1, c1 - c)
+
+
+def _inertial_args(mass, com, inertia, what):
+    """``mass`` [kg], ``com`` (3,) [m] and ``inertia`` (3x3 about the COM, default a point mass)
+    checked at the API boundary (``what`` names the body in the messages)."""
+    m = check_number(mass, "mass", low=0.0, high=MAX_MASS, unit="kg")
+    if 0 < m < MIN_MASS:
+        raise RangeError(f"mass: expected {what} of 0 or {MIN_MASS:g} to {MAX_MASS:g} kg, got {mass!r}")
+    c = as_floats(com, "com")
+    if c.shape != (3,):
+        raise ShapeError(f"com: expected 3 values ({what}'s COM, m), got shape {c.shape}")
+    if not (np.all(np.isfinite(c)) and np.abs(c).max() <= MAX_LENGTH):
+        raise RangeError(f"com: expected finite values within +-{MAX_LENGTH:g} m, got {c.tolist()}")
+    Ip = np.zeros((3, 3)) if inertia is None else as_floats(inertia, "inertia")
+    if Ip.shape != (3, 3):
+        raise ShapeError(f"inertia: expected a 3x3 matrix (about {what}'s COM), got shape {Ip.shape}")
+    if not np.all(np.isfinite(Ip)) or not np.allclose(Ip, Ip.T):
+        raise RangeError(f"inertia: expected a finite symmetric 3x3 matrix (about {what}'s COM)")
+    return m, c, Ip
 
 
 class RobotEditingMixin:
@@ -67,31 +119,27 @@ class RobotEditingMixin:
         >>> float(np.round(r2.gravity_torques(r.qn)[1] - r.gravity_torques(r.qn)[1], 6)) != 0.0
         True
         """
-        m = check_number(mass, "mass", low=0.0, high=MAX_MASS, unit="kg")
-        if 0 < m < MIN_MASS:
-            raise RangeError(f"mass: expected a payload of 0 or {MIN_MASS:g} to {MAX_MASS:g} kg, got {mass!r}")
-        c = as_floats(com, "com")
-        if c.shape != (3,):
-            raise ShapeError(f"com: expected 3 values (the payload's COM in the last link frame, m), got shape {c.shape}")
-        if not (np.all(np.isfinite(c)) and np.abs(c).max() <= MAX_LENGTH):
-            raise RangeError(f"com: expected finite values within +-{MAX_LENGTH:g} m, got {c.tolist()}")
-        Ip = np.zeros((3, 3)) if inertia is None else as_floats(inertia, "inertia")
-        if Ip.shape != (3, 3):
-            raise ShapeError(f"inertia: expected a 3x3 matrix (about the payload's COM, link-frame axes), got shape {Ip.shape}")
-        if not np.all(np.isfinite(Ip)) or not np.allclose(Ip, Ip.T):
-            raise RangeError("inertia: expected a finite symmetric 3x3 matrix (about the payload's COM, link-frame axes)")
+        m, c, Ip = _inertial_args(mass, com, inertia, "a payload")
         b = int(self._desc["tool_body"])
         m0, c0, I0 = self._link_inertial(b)  # link frame b: the frame com and inertia are given in
-        mc = m0 + m
-        if mc <= 0:
+        if m0 + m <= 0:
             return self._rebuild()
-        cc = (m0 * c0 + m * c) / mc
-        E = np.eye(3)
+        return self._with_link_inertials({b: _combined((m0, c0, I0), (m, c, Ip))})
 
-        def shift(mm, dd):
-            return mm * (dd @ dd * E - np.outer(dd, dd))
+    def with_root_inertial(self, mass: float, com=(0.0, 0.0, 0.0), inertia=None) -> "Robot":
+        """A copy of the robot whose root link (fixed to the base, see :attr:`root_inertial`) has
+        ``mass`` [kg] at ``com`` (3,) [m, base frame] with ``inertia`` (3x3 about its COM, base-frame
+        axes; default a point mass). Its own dynamics do not change (the root link does not move);
+        a robot carrying it (:meth:`attach`) feels it: a mobile base's mass and momentum.
 
-        return self._with_link_inertials({b: (mc, cc, I0 + shift(m0, c0 - cc) + Ip + shift(m, c - cc))})
+        >>> import numpy as np, robodyn as rd
+        >>> arm = rd.models.planar2r().with_root_inertial(4.0, [0, 0, 0.05])
+        >>> cart = rd.Robot.from_joints([rd.JointSpec("x", "P", axis=(1, 0, 0), mass=10.0)])
+        >>> float(cart.attach(arm).inertia([0.0, 0.3, 0.4])[0, 0])   # kg: cart, links and root link
+        16.0
+        """
+        m, c, I = _inertial_args(mass, com, inertia, "the root link")
+        return self._rebuild_desc(root_mass=m, root_com=c, root_inertia=I)
 
     def payload(self, m: float, p=None) -> None:
         """The Toolbox's ``payload(m, p)``: IN PLACE, a point mass ``m`` at ``p`` in the last link
@@ -156,7 +204,10 @@ class RobotEditingMixin:
         """A new robot: ``other`` (a Robot) mounted on this robot's tool flange, its base placed at
         ``tool @ at @ other.base`` (``at`` 4x4, default identity); joints q = [q_self, q_other],
         tool = other's tool. ``other`` may also be a 4x4 transform: it is appended to the tool.
-        As the Toolbox's ``robot1 + robot2``.
+        As the Toolbox's ``robot1 + robot2``. The root link of ``other`` (fixed to its base: a
+        URDF's root link, the UR5's 4 kg ``base_link``; see :attr:`root_inertial`) is welded to
+        the body carrying the flange, so it moves with this robot (a mobile base carries it); the
+        new robot's root link is this robot's.
 
         >>> import numpy as np, robodyn as rd
         >>> a = rd.models.planar2r(); b = rd.models.planar2r()
@@ -186,8 +237,14 @@ class RobotEditingMixin:
         if len(set(names)) < len(names):
             names = [f"q{i + 1}" for i in range(len(names))]
         cat = {k: np.concatenate([np.asarray(d1[k]), np.asarray(d2[k])]) for k in
-               ("axes", "frame_post", "mass", "com", "inertia", "viscous", "coulomb", "motor_inertia", "gear_ratio",
-                "friction_offset", "vmax", "taumax")}
+               ("axes", "frame_post", "mass", "com", "inertia", "viscous", "coulomb", "coulomb_asym", "motor_inertia",
+                "gear_ratio", "friction_offset", "vmax", "taumax")}
+        # other's root link (fixed to its base, base frame) now rides on body b1 (its body frame)
+        m2, c2, I2 = _root_of(d2)
+        if m2 or np.any(I2):
+            R, p = flange[:3, :3], flange[:3, 3]
+            body = (float(cat["mass"][b1]), cat["com"][b1], cat["inertia"][b1])
+            cat["mass"][b1], cat["com"][b1], cat["inertia"][b1] = _combined(body, (m2, R @ c2 + p, R @ I2 @ R.T))
         qlim = np.concatenate([d1["qlim"], d2["qlim"]], axis=1)
         d = dict(d1)
         d.update(name=f"{self.name}+{other.name}", parents=parents, joint_types=d1["joint_types"] + d2["joint_types"],

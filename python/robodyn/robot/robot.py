@@ -21,14 +21,14 @@ from ..spatial import check_transform
 from .dynamics import RobotDynamicsMixin
 from .ik import RobotIKMixin
 from .analytic_jacobians import RobotAnalyticJacobiansMixin
-from .editing import RobotEditingMixin
+from .editing import RobotEditingMixin, _core_from_desc, _install_root, _root_of
 from .manipulability import RobotManipulabilityMixin
 from .motors import RobotMotorsMixin
 from .poe import RobotPoEMixin
 from .taskspace import RobotTaskSpaceMixin
 from .joints import JointSpec, build_from_joints
 from . import links as _links_module
-from .links import DHLink, _coulomb_column, _coulomb_of_desc
+from .links import DHLink, _coulomb_column
 from ..collision.model import RobotCollisionMixin, carry_collision
 from ..collision.loading import attach_urdf_collision
 
@@ -288,14 +288,8 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
         """`_rebuild` from the description alone (the DH table, if any, is carried unchanged)."""
         d = dict(self._desc)
         d.update(overrides)
-        core = _core.model_from_joints(
-            d["name"], list(d["parents"]), d["joint_types"], d["axes"], d["placements"], frame_post=d["frame_post"],
-            mass=d["mass"], com=d["com"], inertia=d["inertia"], qlim=d["qlim"], viscous=d["viscous"],
-            coulomb=_coulomb_of_desc(d), motor_inertia=d["motor_inertia"], gear_ratio=d["gear_ratio"],
-            friction_offset=d["friction_offset"], vmax=d["vmax"], taumax=d["taumax"], active=list(d["active"]),
-            names=list(d["names"]), base=d["base"], tool=d["tool"], tool_body=int(d["tool_body"]),
-        )
-        core.gravity = overrides.get("gravity", self.gravity)
+        d["gravity"] = overrides.get("gravity", self.gravity)
+        core = _core_from_desc(d)
         new = type(self)(core, name=self.name, links=self.links, convention=self.convention,
                          configs=self._user_configs(), source=self.source, description=self.description)
         carry_collision(self, new)
@@ -310,6 +304,7 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
                                  tool=self.tool if tool is None else tool, name=self.name,
                                  configs=self._user_configs(), source=self.source, description=self.description)
         new.gravity = self.gravity if gravity is None else gravity
+        _install_root(new, self._desc)  # a DH table has no root link: it is carried beside it
         new._desc = new._describe()
         carry_collision(self, new)
         return new
@@ -401,6 +396,53 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
         array([-225.,   45.])
         """
         return self._desc["qlim"].copy()
+
+    @property
+    def vmax(self) -> np.ndarray:
+        """Joint speed limits, shape (n,) [rad/s, or m/s for a prismatic joint]: a URDF's
+        ``<limit velocity>``, a DH link's ``vmax``; ``inf`` where the model has none (as
+        :attr:`qlim` has ``inf`` for no position limit). A copy: edit with the model's source.
+
+        >>> import numpy as np, robodyn as rd
+        >>> rd.models.panda().vmax.round(3)      # Franka's data sheet, rad/s
+        array([2.175, 2.175, 2.175, 2.175, 2.61 , 2.61 , 2.61 ])
+        >>> rd.models.puma560().vmax             # the Toolbox's Puma has none
+        array([inf, inf, inf, inf, inf, inf])
+        """
+        return np.array(self._desc["vmax"], dtype=float)
+
+    @property
+    def taumax(self) -> np.ndarray:
+        """Joint torque limits, shape (n,) [N m, or N for a prismatic joint]: a URDF's ``<limit
+        effort>``, a DH link's ``taumax``; ``inf`` where the model has none. A copy.
+
+        >>> import numpy as np, robodyn as rd
+        >>> rd.models.panda().taumax             # N m
+        array([87., 87., 87., 87., 12., 12., 12.])
+        >>> bool(np.isinf(rd.models.puma560().taumax).all())
+        True
+        """
+        return np.array(self._desc["taumax"], dtype=float)
+
+    @property
+    def root_inertial(self) -> tuple:
+        """The root link, fixed to the base: (mass [kg], COM (3,) [m], inertia about the COM
+        (3, 3) [kg m^2]) in the base frame. A URDF's root link (with the links welded to it); zero
+        for a DH table. It never moves on this robot, so the dynamics do not use it; it moves with
+        a body that carries this robot (:meth:`attach`, a mobile base). See
+        :meth:`with_root_inertial`.
+
+        >>> import robodyn as rd
+        >>> urdf = ('<robot name="r"><link name="foot"><inertial><mass value="4"/>'
+        ...         '<inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>'
+        ...         '<link name="arm"/><joint name="j" type="continuous"><parent link="foot"/>'
+        ...         '<child link="arm"/></joint></robot>')
+        >>> m, com, inertia = rd.Robot.from_urdf(urdf).root_inertial
+        >>> m, com.tolist(), inertia[0, 0]
+        (4.0, [0.0, 0.0, 0.0], 0.1)
+        """
+        m, c, I = _root_of(self._desc)
+        return m, c.copy(), I.copy()
 
     @property
     def base(self) -> np.ndarray:

@@ -265,13 +265,12 @@ class Program:
         >>> sorted(Program("puma").fastest_limits(rd.models.puma560()))  # no speed or torque limits in the model
         ['alim', 'vlim']
         """
-        desc = getattr(robot, "_desc", {})
         n = robot.n
-        v = np.asarray(desc.get("vmax", np.full(n, np.inf)), dtype=float)
+        v = robot.vmax
         lim = {"vlim": np.where(np.isfinite(v) & (v > 0), v, self.vmax),
                "alim": np.broadcast_to(np.asarray(self.amax, dtype=float), (n,)).copy()}
-        tau = np.asarray(desc.get("taumax", np.full(n, np.inf)), dtype=float)
-        has_dynamics = np.any(np.asarray(desc.get("mass", np.zeros(n)), dtype=float) > 0)
+        tau = robot.taumax
+        has_dynamics = np.any(np.asarray(robot._desc["mass"], dtype=float) > 0)
         if has_dynamics and np.all(np.isfinite(tau)) and np.all(tau > 0):
             lim["tau_limits"] = tau
         return lim

@@ -257,6 +257,8 @@ pub fn canonical_model(model: &Model) -> Result<Model> {
     }
     let mut m = Model::new(&model.name, joints, model.base, model.tool, Some(model.tool_body))?;
     m.gravity = model.gravity;
+    // the root link is in the base frame, which the rebuild keeps
+    m.root_inertia = model.root_inertia;
     Ok(m)
 }
 

@@ -248,6 +248,12 @@ pub struct Model {
     /// world pose of the frame in which the chain kernels place joint 0 (`Joint::x_tree_xz`):
     /// the base, turned about its z axis when joint 0's axis leaves the base's y-z plane
     pub base_xz: Se3,
+    /// the root link: the body fixed to the base (a URDF's root link with the links welded to it),
+    /// mass, COM and inertia about the COM in the base frame. It never moves with the joints, so
+    /// no algorithm reads it (a fixed-base arm's dynamics do not depend on it); it is kept so that
+    /// a robot mounted on another (`Robot.attach`: a mobile base) carries it, and so files keep it.
+    /// Serialised last (`serial.rs` reads files written before it as a zero inertia)
+    pub root_inertia: Inertia,
     /// constants derived from the joints for the fast paths (not serialised: rebuilt on load)
     #[serde(skip)]
     pub(crate) derived: crate::model::derived::Derived,
@@ -267,23 +273,50 @@ pub const MIN_MASS: f64 = 1e-9;
 /// refused by the bindings' finiteness check)
 pub const MIN_INERTIA: f64 = f64::MIN_POSITIVE;
 
-/// refuse magnitudes whose products in the dynamics would overflow (a fuzzed URDF with a COM at
-/// 1e306 m gave an infinite M); every value is finite here already
-fn check_scale(i: usize, j: &Joint) -> Result<()> {
-    let lengths = [j.x_tree.p.amax(), j.frame_post.p.amax(), j.inertia.com.amax()];
-    if let Some(v) = lengths.iter().find(|v| !(**v <= MAX_LENGTH)) {
-        return Err(Error::Model(format!("joint q{} ('{}'): an offset or centre of mass {v:e} m away is beyond the {MAX_LENGTH:e} m a model may span", i + 1, j.name)));
+/// refuse a body whose mass, COM or inertia is not physical: a negative or non-finite mass, a
+/// non-finite, asymmetric or indefinite tensor (M(q) could be indefinite), or magnitudes whose
+/// products in the dynamics would overflow (a fuzzed URDF with a COM at 1e306 m gave an infinite
+/// M); `who` names the body in the messages ("joint q2 ('elbow')")
+fn check_inertia(who: &str, m: &Inertia) -> Result<()> {
+    if !(m.mass >= 0.0) || !m.mass.is_finite() {
+        return Err(Error::Model(format!("{who} body mass must be >= 0, got {}", m.mass)));
     }
-    let m = &j.inertia;
+    if m.com.iter().chain(m.i_com.iter()).any(|v| !v.is_finite()) {
+        return Err(Error::Model(format!("{who} has a non-finite COM or inertia")));
+    }
+    if (m.i_com - m.i_com.transpose()).norm() > 1e-9 * (1.0 + m.i_com.norm()) {
+        return Err(Error::Model(format!("{who} inertia tensor is not symmetric")));
+    }
+    // a physical inertia about the COM is positive semi-definite (else M(q) can be indefinite)
+    let lowest = m.i_com.symmetric_eigenvalues().min();
+    if lowest < -1e-9 * (1.0 + m.i_com.norm()) {
+        return Err(Error::Model(format!("{who} inertia tensor is not positive semi-definite (smallest eigenvalue {lowest:.3e} kg m^2)")));
+    }
+    if !(m.com.amax() <= MAX_LENGTH) {
+        return Err(Error::Model(format!("{who}: an offset or centre of mass {:e} m away is beyond the {MAX_LENGTH:e} m a model may span", m.com.amax())));
+    }
     if m.mass != 0.0 && m.mass < MIN_MASS {
-        return Err(Error::Model(format!("joint q{} ('{}'): body mass {:e} kg is below the {MIN_MASS:e} kg a non-zero mass may have (use 0 for a massless link)", i + 1, j.name, m.mass)));
+        return Err(Error::Model(format!("{who}: body mass {:e} kg is below the {MIN_MASS:e} kg a non-zero mass may have (use 0 for a massless link)", m.mass)));
     }
     if let Some(v) = m.i_com.iter().find(|v| **v != 0.0 && v.abs() < MIN_INERTIA) {
-        return Err(Error::Model(format!("joint q{} ('{}'): inertia entry {v:e} kg m^2 is below the {MIN_INERTIA:e} kg m^2 a non-zero entry may have (use 0)", i + 1, j.name)));
+        return Err(Error::Model(format!("{who}: inertia entry {v:e} kg m^2 is below the {MIN_INERTIA:e} kg m^2 a non-zero entry may have (use 0)")));
     }
-    let sizes = [j.inertia.mass, j.inertia.i_com.amax(), j.viscous, j.coulomb, j.coulomb_asym.abs(), j.friction_offset.abs(), j.motor_inertia, j.gear_ratio.abs()];
+    if let Some(v) = [m.mass, m.i_com.amax()].iter().find(|v| !(**v <= MAX_MAGNITUDE)) {
+        return Err(Error::Model(format!("{who}: a mass, inertia, friction or gear value {v:e} is beyond {MAX_MAGNITUDE:e}")));
+    }
+    Ok(())
+}
+
+/// refuse offsets and drive values whose products in the dynamics would overflow; every value is
+/// finite here already
+fn check_scale(who: &str, j: &Joint) -> Result<()> {
+    let lengths = [j.x_tree.p.amax(), j.frame_post.p.amax()];
+    if let Some(v) = lengths.iter().find(|v| !(**v <= MAX_LENGTH)) {
+        return Err(Error::Model(format!("{who}: an offset or centre of mass {v:e} m away is beyond the {MAX_LENGTH:e} m a model may span")));
+    }
+    let sizes = [j.viscous, j.coulomb, j.coulomb_asym.abs(), j.friction_offset.abs(), j.motor_inertia, j.gear_ratio.abs()];
     if let Some(v) = sizes.iter().find(|v| !(**v <= MAX_MAGNITUDE)) {
-        return Err(Error::Model(format!("joint q{} ('{}'): a mass, inertia, friction or gear value {v:e} is beyond {MAX_MAGNITUDE:e}", i + 1, j.name)));
+        return Err(Error::Model(format!("{who}: a mass, inertia, friction or gear value {v:e} is beyond {MAX_MAGNITUDE:e}")));
     }
     Ok(())
 }
@@ -326,30 +359,17 @@ impl Model {
             if j.q_lower > j.q_upper {
                 return Err(Error::Model(format!("joint q{} ('{}') has lower limit {} above upper limit {}", i + 1, j.name, j.q_lower, j.q_upper)));
             }
-            let m = &j.inertia;
-            if !(m.mass >= 0.0) || !m.mass.is_finite() {
-                return Err(Error::Model(format!("joint q{} ('{}') body mass must be >= 0, got {}", i + 1, j.name, m.mass)));
-            }
-            if m.com.iter().chain(m.i_com.iter()).any(|v| !v.is_finite()) {
-                return Err(Error::Model(format!("joint q{} ('{}') has a non-finite COM or inertia", i + 1, j.name)));
-            }
-            if (m.i_com - m.i_com.transpose()).norm() > 1e-9 * (1.0 + m.i_com.norm()) {
-                return Err(Error::Model(format!("joint q{} ('{}') inertia tensor is not symmetric", i + 1, j.name)));
-            }
             if !j.coulomb_asym.is_finite() {
                 return Err(Error::Model(format!("joint q{} ('{}'): the sign-dependent Coulomb term must be finite, got {}", i + 1, j.name, j.coulomb_asym)));
-            }
-            // a physical inertia about the COM is positive semi-definite (else M(q) can be indefinite)
-            let lowest = m.i_com.symmetric_eigenvalues().min();
-            if lowest < -1e-9 * (1.0 + m.i_com.norm()) {
-                return Err(Error::Model(format!("joint q{} ('{}') inertia tensor is not positive semi-definite (smallest eigenvalue {lowest:.3e} kg m^2)", i + 1, j.name)));
             }
             for v in [j.viscous, j.coulomb, j.motor_inertia] {
                 if !(v >= 0.0) || !v.is_finite() {
                     return Err(Error::Model(format!("joint q{} ('{}'): friction and motor inertia must be finite and >= 0, got {v}", i + 1, j.name)));
                 }
             }
-            check_scale(i, j)?;
+            let who = format!("joint q{} ('{}')", i + 1, j.name);
+            check_inertia(&who, &j.inertia)?;
+            check_scale(&who, j)?;
         }
         for (what, x) in [("base", &base), ("tool", &tool)] {
             if !(x.p.amax() <= MAX_LENGTH) {
@@ -375,9 +395,17 @@ impl Model {
         let tool_in_body = joints[tool_body].frame_post.mul(&tool);
         // the placements for the chain kernels (joint 0 seen from base_xz)
         let base_xz = crate::model::canonical::fill_xz(&mut joints, &base);
-        let mut m = Model { name: name.into(), joints, base, tool, tool_body, gravity: Vec3::new(0.0, 0.0, -9.81), support, is_chain, tool_in_body, base_xz, derived: Default::default() };
+        let mut m = Model { name: name.into(), joints, base, tool, tool_body, gravity: Vec3::new(0.0, 0.0, -9.81), support, is_chain, tool_in_body, base_xz, root_inertia: Inertia::zero(), derived: Default::default() };
         m.refresh_derived();
         Ok(m)
+    }
+
+    /// the model with the root link's inertia (in the base frame, see `root_inertia`), checked as
+    /// a body's inertia is
+    pub fn with_root_inertia(mut self, root: Inertia) -> Result<Model> {
+        check_inertia("the root link", &root)?;
+        self.root_inertia = root;
+        Ok(self)
     }
 
     /// rebuild the derived constants (packed placements, chain-kernel constants, body inertias)

@@ -11,8 +11,9 @@
 //!   `origin rpy`, all in the link frame.
 //!
 //! Fixed joints are folded into the placements; links attached by fixed joints are merged into the
-//! body that carries them (masses, COM and inertia combined with the parallel-axis theorem); links
-//! rigidly attached to the base are dropped (their mass never moves). Bodies are numbered
+//! body that carries them (masses, COM and inertia combined with the parallel-axis theorem); the
+//! base link and the links rigidly attached to it make the root link (`Model::root_inertia`, in
+//! the base frame): it never moves, so only a robot mounting this one (a mobile base) feels it. Bodies are numbered
 //! depth-first from the base link, children in document order, so parents come before children.
 //!
 //! Limits: `<limit lower upper velocity effort>` -> `q_lower`, `q_upper`, `v_max`, `tau_max`
@@ -407,6 +408,8 @@ pub fn model_from_urdf_frames(xml: &str, base_link: Option<&str>, tip_link: Opti
     let mut visit_order: Vec<usize> = Vec::new();
     let mut bodies: Vec<Joint> = Vec::new();
     let mut has_inertia: Vec<bool> = Vec::new();
+    // the root link: the base link and the links welded to it (base-frame inertia)
+    let (mut root, mut root_has_inertia) = (Inertia::zero(), false);
     // stack of (link, joint that reaches it)
     let mut stack: Vec<(usize, Option<usize>)> = vec![(base, None)];
     while let Some((l, via)) = stack.pop() {
@@ -431,12 +434,16 @@ pub fn model_from_urdf_frames(xml: &str, base_link: Option<&str>, tip_link: Opti
             }
         }
         visit_order.push(l);
-        // this link's mass joins the body carrying it (dropped when fixed to the base)
-        if let (Some(b), Some(inr)) = (owner[l], links[l].inertia.as_ref()) {
+        // this link's mass joins the body carrying it, or the root link when fixed to the base
+        if let Some(inr) = links[l].inertia.as_ref() {
             let seen = inr.transformed(&x_link[l]);
+            let (part, had) = match owner[l] {
+                Some(b) => (&mut bodies[b].inertia, &mut has_inertia[b]),
+                None => (&mut root, &mut root_has_inertia),
+            };
             // the first part is taken as it is (a massless body keeps its written COM)
-            bodies[b].inertia = if has_inertia[b] { combine_inertia(&bodies[b].inertia, &seen) } else { seen };
-            has_inertia[b] = true;
+            *part = if *had { combine_inertia(part, &seen) } else { seen };
+            *had = true;
         }
         // children pushed in reverse so the first child is visited first (depth-first order)
         for &jk in children[l].iter().rev() {
@@ -473,5 +480,5 @@ pub fn model_from_urdf_frames(xml: &str, base_link: Option<&str>, tip_link: Opti
             (last, x_link[best.unwrap()])
         }
     };
-    Model::new(robot_name, bodies, Se3::identity(), tool, Some(tool_body))
+    Model::new(robot_name, bodies, Se3::identity(), tool, Some(tool_body))?.with_root_inertia(root)
 }
