@@ -27,10 +27,9 @@ def _mobile_base(arm):
 
 def _pin_mobile_base(arm_model):
     """The same mobile base in Pinocchio's API (PX, PY, RZ), the arm appended at MOUNT. The arm's
-    root link (fixed to the world in its URDF) is no body of robodyn's arm: its inertia is left out
-    here too, as robodyn's ``attach`` leaves it."""
-    arm_model = pin.Model(arm_model)
-    arm_model.inertias[0] = pin.Inertia.Zero()
+    root link (fixed to the world in its URDF: Pinocchio's ``inertias[0]``) rides on the yaw body
+    in both: ``appendModel`` adds it to the joint the arm hangs from, robodyn's ``attach`` to the
+    body carrying the flange."""
     base = pin.Model()
     jx = base.addJoint(0, pin.JointModelPX(), pin.SE3.Identity(), "base_x")
     jy = base.addJoint(jx, pin.JointModelPY(), pin.SE3.Identity(), "base_y")

@@ -108,7 +108,7 @@ def test_robots_cross_a_process_pool():
 
 def test_corrupt_pickle_is_a_clear_error():
     data = pickle.dumps(rd.models.puma560())
-    bad = data.replace(b"RDMODEL1", b"RDMODELX")
+    bad = data.replace(b"RDMODEL2", b"RDMODELX")
     with pytest.raises(ValueError, match="cannot read a pickled robot"):
         pickle.loads(bad)
 

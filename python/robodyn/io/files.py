@@ -301,7 +301,8 @@ class RobotIOMixin:
         fixed ``base_joint`` when the base is not the identity); joints keep their names, origins
         (xyz, rpy), axes, limits (``continuous`` for an unlimited revolute joint; an infinite limit
         is written as the largest double and read back as infinity), ``<dynamics damping
-        friction>``. Inertials are the body inertias (COM, inertia about the COM, body axes).
+        friction>``. Inertials are the body inertias (COM, inertia about the COM, body axes), and
+        the root link's (:attr:`~robodyn.Robot.root_inertial`) on ``base_link``.
         Standard-DH link frames are fixed links ``link{i}_dh``; the tool is the fixed joint
         ``tool_joint`` to the link ``tool``. Not in URDF: motor inertia, gear ratio, friction
         offset, gravity, named configurations (use :meth:`save` for DH robots).
