@@ -438,7 +438,7 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
         ...         '<link name="arm"/><joint name="j" type="continuous"><parent link="foot"/>'
         ...         '<child link="arm"/></joint></robot>')
         >>> m, com, inertia = rd.Robot.from_urdf(urdf).root_inertial
-        >>> m, com.tolist(), inertia[0, 0]
+        >>> m, com.tolist(), float(inertia[0, 0])     # kg, m, kg m^2
         (4.0, [0.0, 0.0, 0.0], 0.1)
         """
         m, c, I = _root_of(self._desc)
