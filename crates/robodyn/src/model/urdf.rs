@@ -482,3 +482,29 @@ pub fn model_from_urdf_frames(xml: &str, base_link: Option<&str>, tip_link: Opti
     };
     Model::new(robot_name, bodies, Se3::identity(), tool, Some(tool_body))?.with_root_inertia(root)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_root_link_and_what_is_welded_to_it_are_kept_in_the_base_frame() {
+        let xml = r#"<robot name="r">
+            <link name="foot"><inertial><mass value="4"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+            <link name="plate"><inertial><origin xyz="0 0 0.5"/><mass value="1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+            <link name="arm"><inertial><mass value="2"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+            <joint name="weld" type="fixed"><origin xyz="0.2 0 0"/><parent link="foot"/><child link="plate"/></joint>
+            <joint name="j" type="continuous"><parent link="foot"/><child link="arm"/></joint></robot>"#;
+        for m in [model_from_urdf(xml, None, None).unwrap(), model_from_urdf_frames(xml, None, None).unwrap()] {
+            let r = m.root_inertia;
+            assert_eq!(r.mass, 5.0);
+            assert!((r.com - Vec3::new(0.04, 0.0, 0.1)).amax() < 1e-15);
+            // foot about the common COM plus the point mass at (0.16, 0, 0.4) from it
+            let d = Vec3::new(0.16, 0.0, 0.4);
+            let f = Vec3::new(-0.04, 0.0, -0.1);
+            let want = Mat3::identity() * 0.1 + (Mat3::identity() * f.dot(&f) - f * f.transpose()) * 4.0 + (Mat3::identity() * d.dot(&d) - d * d.transpose());
+            assert!((r.i_com - want).amax() < 1e-15);
+            assert_eq!(m.joints[0].inertia.mass, 2.0); // the moving body keeps only its own link
+        }
+    }
+}
