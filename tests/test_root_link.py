@@ -75,6 +75,18 @@ def test_the_urdf_root_link_is_kept(arms):
     np.testing.assert_allclose(I, np.diag([0.1 + 4 * 0.01 + 0.16, 0.1 + 0.2, 0.1]), atol=1e-15)
 
 
+def test_from_joints_welds_a_fixed_joint_on_the_base_to_the_root_link():
+    # the same arm as OLD_ARM_URDF's foot + a 1 kg point on a fixed joint 0.5 m up
+    arm = rd.Robot.from_joints([
+        rd.JointSpec("foot", "fixed", mass=4.0, inertia=np.eye(3) * 0.1),
+        rd.JointSpec("plate", "fixed", parent="base", origin=rd.trans(0, 0, 0.5), mass=1.0),
+        rd.JointSpec("j1", "R", parent="base", axis=(0, 0, 1), mass=2.0, com=(0.1, 0, 0))])
+    m, c, I = arm.root_inertial
+    assert m == 5.0 and arm.dof == 1 and arm._desc["mass"].tolist() == [2.0]
+    np.testing.assert_allclose(c, [0, 0, 0.1], atol=1e-15)
+    np.testing.assert_allclose(I, np.diag([0.3, 0.3, 0.1]), atol=1e-15)
+
+
 def test_a_fixed_base_arm_does_not_feel_its_root_link(arms):
     # the root link does not move: the same arm without it has the same dynamics to the bit
     for robot, _ in arms:

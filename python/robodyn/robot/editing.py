@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import ModelError, RangeError, ShapeError, check_number, as_floats
 from ..spatial import check_transform
+from .joints import _merge_inertia
 from .links import _coulomb_of_desc
 
 #: a payload's mass [kg]: 0, or between these (a lighter one makes the inertia denormal)
@@ -46,23 +47,6 @@ def _core_from_desc(d):
     core.gravity = d["gravity"]
     _install_root(core, d)
     return core
-
-
-def _combined(a, b):
-    """Two bodies' (mass, COM, inertia about the COM) in one frame as one body: the masses add at
-    the common COM, each inertia moved there by the parallel-axis theorem
-    I + m (|d|^2 E - d d^T), d the part's COM from the common one."""
-    (m0, c0, I0), (m1, c1, I1) = a, b
-    m = m0 + m1
-    if m <= 0:
-        return m, np.zeros(3), I0 + I1
-    c = (m0 * c0 + m1 * c1) / m
-    E = np.eye(3)
-
-    def shift(mm, dd):
-        return mm * (dd @ dd * E - np.outer(dd, dd))
-
-    return m, c, I0 + shift(m0, c0 - c) + I1 + shift(m1, c1 - c)
 
 
 def _inertial_args(mass, com, inertia, what):
@@ -124,7 +108,7 @@ class RobotEditingMixin:
         m0, c0, I0 = self._link_inertial(b)  # link frame b: the frame com and inertia are given in
         if m0 + m <= 0:
             return self._rebuild()
-        return self._with_link_inertials({b: _combined((m0, c0, I0), (m, c, Ip))})
+        return self._with_link_inertials({b: _merge_inertia(m0, c0, I0, m, c, Ip)})
 
     def with_root_inertial(self, mass: float, com=(0.0, 0.0, 0.0), inertia=None) -> "Robot":
         """A copy of the robot whose root link (fixed to the base, see :attr:`root_inertial`) has
@@ -243,8 +227,8 @@ class RobotEditingMixin:
         m2, c2, I2 = _root_of(d2)
         if m2 or np.any(I2):
             R, p = flange[:3, :3], flange[:3, 3]
-            body = (float(cat["mass"][b1]), cat["com"][b1], cat["inertia"][b1])
-            cat["mass"][b1], cat["com"][b1], cat["inertia"][b1] = _combined(body, (m2, R @ c2 + p, R @ I2 @ R.T))
+            cat["mass"][b1], cat["com"][b1], cat["inertia"][b1] = _merge_inertia(
+                float(cat["mass"][b1]), cat["com"][b1], cat["inertia"][b1], m2, R @ c2 + p, R @ I2 @ R.T)
         qlim = np.concatenate([d1["qlim"], d2["qlim"]], axis=1)
         d = dict(d1)
         d.update(name=f"{self.name}+{other.name}", parents=parents, joint_types=d1["joint_types"] + d2["joint_types"],

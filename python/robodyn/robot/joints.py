@@ -78,6 +78,7 @@ def build_from_joints(cls, joints, base=None, tool=None, name="robot", configs=N
     parents, types, axes, placements, masses, coms, inertias, qlo, qhi, active, names, visc, coul = ([] for _ in range(13))
     # joint name -> (body index it moves with, its frame in that body's frame); -1 is the base
     frame_of: dict[str, tuple[int, np.ndarray]] = {}
+    root = (0.0, np.zeros(3), np.zeros((3, 3)))   # the root link: fixed joints on the base
     previous = None  # name of the joint listed before (parent=None means that one)
     if isinstance(joints, (str, bytes)) or not hasattr(joints, "__iter__") or isinstance(joints, np.ndarray) and joints.ndim == 0:
         raise ModelError(f"from_joints: expected a list of JointSpecs, got {type(joints).__name__}")
@@ -110,14 +111,16 @@ def build_from_joints(cls, joints, base=None, tool=None, name="robot", configs=N
         origin = offset @ origin
         previous = js.name
         if t == "FIXED":
-            # a fixed joint moves nothing: its body is welded to body p, at `origin`
+            # a fixed joint moves nothing: its body is welded to body p, at `origin` (to the root
+            # link, base frame, when p is the base)
             frame_of[js.name] = (p, origin)
-            if p >= 0 and js.mass:
+            if js.mass:
                 R, x = origin[:3, :3], origin[:3, 3]
-                m, c, I = _merge_inertia(masses[p], coms[p], inertias[p], float(js.mass),
-                                         R @ np.asarray(js.com, float) + x,
-                                         R @ _inertia_matrix(js.inertia) @ R.T)
-                masses[p], coms[p], inertias[p] = m, c, I
+                part = (float(js.mass), R @ np.asarray(js.com, float) + x, R @ _inertia_matrix(js.inertia) @ R.T)
+                if p >= 0:
+                    masses[p], coms[p], inertias[p] = _merge_inertia(masses[p], coms[p], inertias[p], *part)
+                else:
+                    root = _merge_inertia(*root, *part)
             continue
         axis = np.asarray(js.axis, float)
         if axis.shape != (3,) or not np.linalg.norm(axis) > 0:
@@ -168,4 +171,6 @@ def build_from_joints(cls, joints, base=None, tool=None, name="robot", configs=N
         com=np.array(coms), inertia=np.array(inertias), qlim=np.array([qlo, qhi]), viscous=np.array(visc),
         coulomb=np.array(coul), active=active, names=names, base=base, tool=tool_T, tool_body=tool_body,
     )
+    if root[0] or np.any(root[2]):
+        core._set_root_inertia(*root)
     return cls(core, name=name, configs=configs)

@@ -257,7 +257,8 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
 
         Joint types 'R', 'P', 'fixed', and the compositions 'C' (cylindrical: R then P on one axis)
         and 'S' (spherical: three R about intersecting x, y, z axes). A fixed joint welds its body
-        (mass, COM, inertia) to its parent's and moves the frames of the joints listed below it.
+        (mass, COM, inertia) to its parent's (to the root link, :attr:`root_inertial`, when that
+        is the base) and moves the frames of the joints listed below it.
 
         >>> import robodyn as rd
         >>> arm = rd.Robot.from_joints([
