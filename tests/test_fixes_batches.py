@@ -50,6 +50,7 @@ METHODS = {
 NOT_PER_CONFIGURATION = {
     "from_dh", "from_joints", "from_screws", "from_toml", "from_urdf", "load", "save", "to_toml", "to_urdf",
     "attach", "payload", "perturb", "perturbed", "with_payload", "with_tool", "with_base", "with_dynamic_parameters",
+    "with_root_inertial",
     "dynamic_parameters", "regressor_names", "measure_rows", "dh_table", "table", "classify", "reach", "random_q", "workspace",
     "plot", "show", "simulate", "ik", "ikine_LM", "ik_batch", "ik_analytic", "ik_analytic_batch",
     # collision geometry: builders, and the first colliding pair's names at one configuration
