@@ -401,8 +401,9 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
     @property
     def vmax(self) -> np.ndarray:
         """Joint speed limits, shape (n,) [rad/s, or m/s for a prismatic joint]: a URDF's
-        ``<limit velocity>``, a DH link's ``vmax``; ``inf`` where the model has none (as
-        :attr:`qlim` has ``inf`` for no position limit). A copy: edit with the model's source.
+        ``<limit velocity>``, a DH link's ``vmax``; ``inf`` for a joint the model gives none (as
+        :attr:`qlim` has ``inf`` for no position limit; per joint, so one unlimited joint leaves
+        the others' limits). A read-only copy: the limits are set in the DH links or the URDF.
 
         >>> import numpy as np, robodyn as rd
         >>> rd.models.panda().vmax.round(3)      # Franka's data sheet, rad/s
@@ -415,7 +416,8 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
     @property
     def taumax(self) -> np.ndarray:
         """Joint torque limits, shape (n,) [N m, or N for a prismatic joint]: a URDF's ``<limit
-        effort>``, a DH link's ``taumax``; ``inf`` where the model has none. A copy.
+        effort>``, a DH link's ``taumax``; ``inf`` for a joint the model gives none. A read-only
+        copy, as :attr:`vmax`.
 
         >>> import numpy as np, robodyn as rd
         >>> rd.models.panda().taumax             # N m
