@@ -65,6 +65,8 @@ def test_the_urdf_root_link_is_kept(arms):
         np.testing.assert_allclose(c, Y.lever, rtol=0, atol=1e-15)
         np.testing.assert_allclose(I, Y.inertia, rtol=0, atol=1e-15)
     assert arms[0][0].root_inertial[0] == 4.0                      # the UR5's base_link
+    assert "root link: 4.000 kg, fixed to the base" in arms[0][0].table()
+    assert "root link" not in rd.models.puma560().table()
     # a link welded to the root link joins it (parallel-axis theorem about the common COM)
     two = OLD_ARM_URDF.replace('<link name="l1">', '<link name="plate"><inertial><origin xyz="0 0 0.5"/><mass value="1"/>'
                                '<inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link><link name="l1">')

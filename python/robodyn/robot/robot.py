@@ -641,6 +641,9 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
                              f"{self._desc['mass'][i]:9.3f}  {lim(i)}")
             lines.append("parent: the joint whose body carries this joint (base: the robot's base); "
                          "limits in deg (m for prismatic joints)")
+        root_mass = self.root_inertial[0]
+        if root_mass:
+            lines.append(f"root link: {root_mass:.3f} kg, fixed to the base (moves only when the robot is mounted on another)")
         if not np.allclose(self.tool, np.eye(4)):
             lines.append(f"tool: p = {np.round(self.tool[:3, 3], 4)}")
         if self.source:
