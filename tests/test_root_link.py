@@ -203,6 +203,20 @@ def test_files_and_pickles_keep_the_root_link_bit_for_bit(arms, tmp_path):
     assert "[root_link]" in text and "[root_link]" not in rd.models.puma560().to_toml()
 
 
+def test_dh_splicing_keeps_the_first_robots_root_link():
+    # DHRobot([r1, r2]) as the Toolbox: the first robot's root link stays on the base; a later
+    # one would sit between links, which a DH table cannot hold
+    b = rd.Robot.from_dh([rd.DHLink(a=1.0, mass=1.0), rd.DHLink(a=1.0, mass=1.0)], name="2R")
+    a = b.with_root_inertial(2.0, [0, 0, 0.1])
+    ab = rd.Robot.from_dh([a, b])
+    assert ab.dof == 4 and _same(ab.root_inertial, a.root_inertial)
+    assert _same((a + rd.DHLink(a=0.5)).root_inertial, a.root_inertial)
+    with pytest.raises(rd.ModelError, match="item 2 .* has a root link"):
+        rd.Robot.from_dh([b, a])
+    with pytest.raises(rd.ModelError, match="root link"):
+        rd.DHLink(a=0.5) + a
+
+
 def test_a_bad_root_link_is_refused():
     r = rd.models.planar2r()
     with pytest.raises(rd.RangeError, match="mass"):

@@ -92,6 +92,9 @@ def _splice(items, conv, base, tool):
             if has_base and k > 0 or has_tool and k < len(items) - 1:
                 raise ModelError(f"from_dh: item {k + 1} ({it.name}) has a {'base' if has_base and k > 0 else 'tool'} "
                                  "transform, which a DH table cannot hold between links")
+            if k > 0 and it.root_inertial[0]:
+                raise ModelError(f"from_dh: item {k + 1} ({it.name}) has a root link ({it.root_inertial[0]:g} kg), which a "
+                                 "DH table cannot hold between links; mount it with robot.attach(other)")
             base = it.base if (has_base and base is None) else base
             tool = it.tool if (has_tool and tool is None) else tool
             # names the robot chose are kept; default ones (q1..qn) are numbered again in the whole
@@ -171,7 +174,8 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
             raise UnknownNameError(f"convention: expected 'standard' or 'modified', got {convention!r}")
         if isinstance(links, (str, bytes)) or not hasattr(links, "__iter__") or isinstance(links, np.ndarray) and links.ndim == 0:
             raise ModelError(f"from_dh: expected a list of DHLinks (or DH robots), got {type(links).__name__}")
-        links, base, tool = _splice(list(links), conv, base, tool)
+        items = list(links)
+        links, base, tool = _splice(items, conv, base, tool)
         if not links:
             raise ModelError("from_dh: the DH table is empty")
         n = len(links)
@@ -190,6 +194,8 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
             friction_offset=np.array([l.friction_offset for l in links]),
             vmax=np.array([l.vmax for l in links]), taumax=np.array([l.taumax for l in links]),
         )
+        if isinstance(items[0], Robot):
+            _install_root(core, items[0]._desc)  # the first robot's root link stays on the base
         robot = cls(core, name=name, links=links, convention=conv, configs=configs, source=source, description=description)
         changes = {}
         if any(l.name for l in links):
