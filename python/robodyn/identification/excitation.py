@@ -117,8 +117,7 @@ class Excitation:
 def _limits(robot, limits):
     n = robot.dof
     lo, hi = np.array(robot.qlim, dtype=float)
-    d = robot._desc
-    vmax = np.asarray(d["vmax"], float).copy()
+    vmax = robot.vmax
     amax = np.full(n, np.inf)
     if limits:
         if "q" in limits:
