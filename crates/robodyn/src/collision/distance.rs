@@ -124,6 +124,13 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
 /// the closed form of two swept balls (segment half lengths `ha`, `hb` on z, radii `ra`, `rb`)
 #[inline]
 fn swept_pair(xa: &Se3, ha: f64, ra: f64, xb: &Se3, hb: f64, rb: f64) -> PairDistance {
+    // two spheres: along the centres' segment
+    if ha == 0.0 && hb == 0.0 {
+        let w = xb.p - xa.p;
+        let l = w.norm();
+        let n = if l > 1e-300 { w / l } else { any_normal(&Vec3::z()) };
+        return PairDistance { distance: l - ra - rb, p_a: xa.p + n * ra, p_b: xb.p - n * rb, normal: n };
+    }
     let (a0, a1) = segment(xa, ha);
     let (b0, b1) = segment(xb, hb);
     let (distance, p_a, p_b, normal) = swept_balls(&a0, &a1, ra, &b0, &b1, rb);

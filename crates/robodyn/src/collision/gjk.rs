@@ -3,7 +3,7 @@
 //! (Ericson, Real-Time Collision Detection, 2005, sect. 5.1.5 and 5.1.6), stopped on the duality
 //! gap |v| - v.w/|v| <= tol (van den Bergen 2003, sect. 4.3.5), which bounds the distance's error.
 //! Everything is in A's frame: B's support point is carried over by the relative pose.
-use crate::collision::support::Core;
+use crate::collision::support::{Core, NO_HINT};
 use crate::math::{Mat3, Vec3};
 
 /// at most this many support points per query (far pairs of curved shapes need ~10-30 at 1e-12)
@@ -141,9 +141,10 @@ fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
 }
 
 impl Simplex {
-    /// set the weights, drop the vertices of weight 0, and return the closest point (None: the
-    /// origin is inside the tetrahedron)
-    fn reduce(&mut self) -> Option<Vec3> {
+    /// the weights of the closest point of the simplex to the origin and that point (None: the
+    /// origin is inside the tetrahedron); the simplex is left as it is
+    #[inline]
+    fn closest(&self) -> Option<([f64; 4], Vec3)> {
         let w = |k: usize| self.v[k].w;
         let lambda: [f64; 4] = match self.n {
             1 => [1.0, 0.0, 0.0, 0.0],
@@ -157,6 +158,16 @@ impl Simplex {
             }
             _ => tetrahedron_weights(&[w(0), w(1), w(2), w(3)])?,
         };
+        let mut x = Vec3::zeros();
+        for k in 0..self.n {
+            x += w(k) * lambda[k];
+        }
+        Some((lambda, x))
+    }
+
+    /// keep the vertices of positive weight, with their weights
+    #[inline]
+    fn keep(&mut self, lambda: &[f64; 4]) {
         let mut kept = 0;
         for k in 0..self.n {
             if lambda[k] > 0.0 {
@@ -166,7 +177,6 @@ impl Simplex {
             }
         }
         self.n = kept;
-        Some((0..kept).map(|k| self.v[k].w * self.lambda[k]).sum())
     }
 
     /// true when `w` is (to rounding) one of the vertices
@@ -219,7 +229,7 @@ fn cso(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb:
 
 /// GJK, with its last simplex (a tetrahedron holding the origin when the cores overlap)
 fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
-    let (mut ha, mut hb) = (0u32, 0u32);
+    let (mut ha, mut hb) = (NO_HINT, NO_HINT);
     let mut support = |d: &Vec3| cso(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
@@ -243,20 +253,21 @@ fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, d
                 break;
             }
         }
-        let before = s;
+        // the new vertex joins; its simplex's closest point is the next v (the simplex is
+        // reduced to the vertices that carry it only once that point is known to be nearer)
         s.v[s.n] = x;
         s.n += 1;
-        let full = s;
-        let Some(next) = s.reduce() else { return (Gjk::Overlapping, full) };
+        let Some((lambda, next)) = s.closest() else { return (Gjk::Overlapping, s) };
         let nn = next.norm_squared();
         if nn <= OVERLAP * OVERLAP {
-            return (Gjk::Overlapping, full);
+            return (Gjk::Overlapping, s);
         }
         // rounding: no strict progress, keep the previous simplex
         if nn >= vv {
-            s = before;
+            s.n -= 1;
             break;
         }
+        s.keep(&lambda);
         v = next;
         vv = nn;
         // an upper bound below the threshold decides
@@ -318,7 +329,7 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         faces[nf] = f;
         nf += 1;
     }
-    let (mut ha, mut hb) = (0u32, 0u32);
+    let (mut ha, mut hb) = (NO_HINT, NO_HINT);
     for _ in 0..EPA_VERTICES {
         // the face nearest the origin, and the support point beyond it
         let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;

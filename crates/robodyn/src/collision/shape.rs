@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Se3, Vec3};
 use parry3d_f64::math::{Matrix, Pose, Rotation, Vector};
-use crate::collision::support::{Core, HullGraph};
+use crate::collision::support::{Core, HullGraph, NO_HINT};
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, SharedShape};
 
 /// what a shape is, with its sizes [m] (the fields are named in each variant's line)
@@ -189,7 +189,8 @@ impl Shape {
     /// the point of the shape (at world pose `x`) farthest along the world direction `dir`
     pub fn support_point(&self, x: &Se3, dir: &Vec3) -> Vec3 {
         let u = x.r.transpose() * dir;
-        let local = self.core.support(&u, &mut 0) + unit(&u) * self.margin;
+        let mut hint = NO_HINT;
+        let local = self.core.support(&u, &mut hint) + unit(&u) * self.margin;
         x.p + x.r * local
     }
 }

@@ -14,7 +14,14 @@ pub struct HullGraph {
     first: Vec<u32>,
     /// vertex indexes
     neighbours: Vec<u32>,
+    /// the mean of the vertices (a point inside, GJK's first guess)
+    pub centre: Vec3,
+    /// the vertices farthest along +x, -x, +y, -y, +z, -z: the climb's start for a new query
+    extremes: [u32; 6],
 }
+
+/// a hint that names no vertex: the climb starts from the extreme vertex along u's largest axis
+pub const NO_HINT: u32 = u32::MAX;
 
 impl HullGraph {
     /// the graph of `points` with the undirected `edges` (vertex index pairs)
@@ -37,15 +44,32 @@ impl HullGraph {
                 at[from as usize] += 1;
             }
         }
-        HullGraph { points, first, neighbours }
+        let centre = points.iter().sum::<Vec3>() / n.max(1) as f64;
+        let mut extremes = [0u32; 6];
+        for (k, e) in extremes.iter_mut().enumerate() {
+            let (axis, sign) = (k / 2, if k % 2 == 0 { 1.0 } else { -1.0 });
+            let best = (0..n).max_by(|&i, &j| (sign * points[i][axis]).total_cmp(&(sign * points[j][axis])));
+            *e = best.unwrap_or(0) as u32;
+        }
+        HullGraph { points, first, neighbours, centre, extremes }
     }
 
-    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated): on a convex
+    /// the climb's start for direction `u` when there is no hint: the extreme vertex along the
+    /// axis of u's largest component
+    #[inline]
+    fn start(&self, u: &Vec3) -> usize {
+        let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
+        let (axis, value) = if ax >= ay && ax >= az { (0, u.x) } else if ay >= az { (1, u.y) } else { (2, u.z) };
+        self.extremes[2 * axis + usize::from(value < 0.0)] as usize
+    }
+
+    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated; `NO_HINT`: from the
+    /// extreme vertex along u's largest axis): on a convex
     /// polytope a vertex with no better neighbour is the best of all (the simplex method's
     /// argument), and each step strictly increases u . p, so the climb ends
     #[inline]
     pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
-        let mut i = *hint as usize;
+        let mut i = if *hint == NO_HINT { self.start(u) } else { *hint as usize };
         let mut best = self.points[i].dot(u);
         loop {
             let mut next = i;
@@ -130,7 +154,7 @@ impl Core {
     #[inline]
     pub fn centre(&self) -> Vec3 {
         match self {
-            Core::Hull(g) => g.points.iter().sum::<Vec3>() / g.points.len().max(1) as f64,
+            Core::Hull(g) => g.centre,
             _ => Vec3::zeros(),
         }
     }
@@ -151,8 +175,11 @@ mod tests {
             .collect();
         let s = crate::collision::Shape::convex(&pts).unwrap();
         let Core::Hull(g) = s.core() else { panic!("a hull") };
-        let mut hint = 0;
+        let mut hint = NO_HINT;
         for k in 0..500 {
+            if k % 7 == 0 {
+                hint = NO_HINT;
+            }
             let u = Vec3::new((k as f64 * 0.37).sin(), (k as f64 * 0.91).cos(), (k as f64 * 0.13).sin() - 0.2);
             let p = g.support(&u, &mut hint);
             let best = g.points.iter().map(|q| q.dot(&u)).fold(f64::MIN, f64::max);
