@@ -17,6 +17,7 @@
 //!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
 //!   point.
 use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
+use crate::collision::cylinder_pair::{cylinder_pair, Cylinder};
 use crate::collision::geometry::GeometryModel;
 use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_distance, Gjk};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
@@ -116,9 +117,29 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
         if r.distance > 0.0 && on_side(a, xa, &r.p_a) && on_side(b, xb, &r.p_b) {
             return Ok(r);
         }
+        // two cylinders off their sides: the rims' and faces' closest points, if certified
+        if let Some(c) = cylinders_off_sides(a, xa, b, xb, &r) {
+            return Ok(c);
+        }
         start = Some(r.p_a - r.p_b);
     }
     gjk_pair(a, xa, b, xb, start)
+}
+
+/// two cylinders whose capsules' closest points `r` (apart) are not both on their sides: the
+/// candidate of `cylinder_pair` where its separating plane certifies it to GJK's tolerance
+fn cylinders_off_sides(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, r: &PairDistance) -> Option<PairDistance> {
+    let (ShapeKind::Cylinder { radius: ra, half_length: ha }, ShapeKind::Cylinder { radius: rb, half_length: hb }) = (&a.kind, &b.kind) else { return None };
+    if !(r.distance > 0.0) {
+        return None;
+    }
+    let (r_ab, p_ab) = relative(xa, xb);
+    let ca = Cylinder { radius: *ra, half_length: *ha, r: Mat3::identity(), p: Vec3::zeros() };
+    let cb = Cylinder { radius: *rb, half_length: *hb, r: r_ab, p: p_ab };
+    let (ga, gb) = (xa.r.tr_mul(&(r.p_a - xa.p)), xa.r.tr_mul(&(r.p_b - xa.p)));
+    let (d, pa, pb) = cylinder_pair(&ca, &cb, &ga, &gb, GJK_TOLERANCE)?;
+    let (pa, pb) = (xa.p + xa.r * pa, xa.p + xa.r * pb);
+    Some(PairDistance { distance: d, p_a: pa, p_b: pb, normal: (pb - pa) / d })
 }
 
 /// the closed form of two swept balls (segment half lengths `ha`, `hb` on z, radii `ra`, `rb`)

@@ -6,6 +6,8 @@
 //! - `closed_form`: segment-segment closest points (Ericson 2005, sect. 5.1.9) for sphere and
 //!   capsule pairs (and cylinders where the capsule's witness points lie on them), a point's
 //!   nearest boundary point on a cylinder or a box (a sphere against them).
+//! - `cylinder_pair`: two cylinders whose closest points are on a rim or an end face: Newton's
+//!   method on the features' angles, accepted on a separating-plane certificate (else GJK).
 //! - `support`: the shapes' cores (a point, a segment, a cylinder, a box, a hull with its vertex
 //!   graph) and their support maps; `gjk`: our GJK distance on two cores, in f64, no allocation.
 //! - `geometry`: `GeometryModel` (the objects: a shape on a body or in the world, with its
@@ -14,6 +16,7 @@
 //!   configuration; the boolean check with early exit and margin.
 //! - `jacobian`: d(d_k)/dq = n_k^T (J_B(p_B) - J_A(p_A)) for every pair.
 pub mod closed_form;
+pub mod cylinder_pair;
 pub mod distance;
 pub mod geometry;
 pub mod gjk;
