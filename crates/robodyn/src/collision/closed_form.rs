@@ -135,7 +135,7 @@ mod tests {
         let floor = Shape::half_space(Vec3::z(), -0.5).unwrap();
         let d = pair_distance(&cyl, &at(0.0, 0.0, 0.0), &floor, &Se3::identity()).unwrap();
         assert!((d.distance - 0.3).abs() < 1e-15 && (d.normal + Vec3::z()).norm() < 1e-15);
-        // far cylinders: exact after the polish (side to side, 2 m apart, radii 0.2)
+        // far cylinders: exact (side to side, 2 m apart, radii 0.2)
         let d = pair_distance(&cyl, &at(0.0, 0.0, 0.0), &cyl, &at(2.0, 0.0, 0.0)).unwrap();
         assert!((d.distance - 1.6).abs() < 1e-12, "{}", d.distance);
     }

@@ -224,54 +224,16 @@ fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Re
     let (r_ab, p_ab) = relative(xa, xb);
     let v0 = first_direction(a, xa, b, &r_ab, &p_ab, start);
     match gjk_distance(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE) {
-        Gjk::Separated { distance, p_a, p_b, gap, .. } => {
+        Gjk::Separated { distance, p_a, p_b, .. } => {
             // grow the cores by their radii along the normal (exact for penetration too)
             let n = (p_b - p_a) / distance;
             let (ma, mb) = (a.margin(), b.margin());
             let world = |p: Vec3| xa.p + xa.r * p;
-            let mut r = PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n };
-            // a stalled GJK (flat faces of cylinders and boxes: up to 4e-6 m above the distance
-            // was seen) is finished by alternating projections between the two shapes
-            if gap > STALL_GAP && r.distance > 0.0 {
-                if let (Some(ga), Some(gb)) = (a.parry(), b.parry()) {
-                    polish(&mut r, ga, &a.parry_frame(xa), gb, &b.parry_frame(xb));
-                }
-            }
-            Ok(r)
+            Ok(PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n })
         }
         Gjk::Overlapping => penetration(a, xa, b, xb),
     }
 }
-
-/// a duality gap [m] above which GJK is taken to have stalled
-const STALL_GAP: f64 = 1e-10;
-
-/// refine the witness points of a separated pair by alternating projections (each point
-/// projected on the other shape: von Neumann's method, which only ever brings them closer)
-fn polish(r: &mut PairDistance, ga: &SharedShape, xa: &Pose, gb: &SharedShape, xb: &Pose) {
-    let (mut pa, mut pb) = (r.p_a, r.p_b);
-    for _ in 0..POLISH_ITERATIONS {
-        let na = nv(ga.project_point(xa, gv(&pb), true).point);
-        let nb = nv(gb.project_point(xb, gv(&na), true).point);
-        // accept only steps that bring the points closer; stop when the distance settles
-        let (before, after) = ((pb - pa).norm(), (nb - na).norm());
-        if after > before {
-            break;
-        }
-        (pa, pb) = (na, nb);
-        if before - after < 1e-15 {
-            break;
-        }
-    }
-    let w = pb - pa;
-    let l = w.norm();
-    if l > 0.0 && l < r.distance {
-        *r = PairDistance { distance: l, p_a: pa, p_b: pb, normal: w / l };
-    }
-}
-
-/// at most this many alternating projections after a stalled GJK
-const POLISH_ITERATIONS: usize = 64;
 
 /// the penetration of shapes whose cores overlap: a sphere's centre inside a hull leaves through
 /// its nearest boundary point (parry's projection); the others by EPA
@@ -415,8 +377,8 @@ mod tests {
             assert!(((r.p_b - r.p_a).norm() - r.distance).abs() < 1e-12);
             assert!(((r.p_b - r.p_a).dot(&r.normal) - r.distance).abs() < 1e-12);
             // the separating plane: the distance is at least the gap between the shapes along n
-            // (1e-8 m, the bound for primitives: a stalled GJK finished by alternating
-            // projections, or a hull pair, can stop a few 1e-9 m above the separating plane)
+            // (1e-8 m, the bound for primitives: GJK restarted on a flat face, or a hull
+            // pair, can stop a few 1e-10 m above the separating plane)
             let lower = -extent(&b, &xb, &-r.normal) - extent(&a, &xa, &r.normal);
             assert!(r.distance - lower < 1e-8, "{:?} {:?}: d {} lower {}", a.kind, b.kind, r.distance, lower);
             // ours is an upper bound (witness points on the shapes) within 1e-5 of the lower bound

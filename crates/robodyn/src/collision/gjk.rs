@@ -249,23 +249,43 @@ fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, d
         if s.n > 0 {
             // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance)
             gap = (vv - v.dot(&x.w)) / vv.sqrt();
-            if gap <= tol || s.holds(&x.w) {
+            if gap <= tol {
                 break;
             }
         }
         // the new vertex joins; its simplex's closest point is the next v (the simplex is
         // reduced to the vertices that carry it only once that point is known to be nearer)
-        s.v[s.n] = x;
-        s.n += 1;
-        let Some((lambda, next)) = s.closest() else { return (Gjk::Overlapping, s) };
+        let (mut lambda, mut next) = ([1.0, 0.0, 0.0, 0.0], x.w);
+        let mut progress = false;
+        if !s.holds(&x.w) {
+            s.v[s.n] = x;
+            s.n += 1;
+            let Some((l, c)) = s.closest() else { return (Gjk::Overlapping, s) };
+            (lambda, next) = (l, c);
+            progress = next.norm_squared() < vv;
+            if !progress {
+                s.n -= 1;
+            }
+        }
+        // a repeated vertex or no strict progress while the gap is open: the simplex has lost
+        // its closest point to rounding (a nearly flat triangle or tetrahedron); GJK restarts
+        // from the segment between its closest point (a point of A - B, with its points on A
+        // and B) and x, whose closest point is strictly nearer while v.x < |v|^2
+        if !progress && s.n > 0 {
+            let (pa, pb) = s.witnesses();
+            s.v[0] = Vertex { w: v, a: pa, b: pb };
+            s.v[1] = x;
+            s.n = 2;
+            (lambda, next) = s.closest().unwrap_or(([1.0, 0.0, 0.0, 0.0], v));
+            if next.norm_squared() >= vv {
+                s.n = 1;
+                s.lambda[0] = 1.0;
+                break;
+            }
+        }
         let nn = next.norm_squared();
         if nn <= OVERLAP * OVERLAP {
             return (Gjk::Overlapping, s);
-        }
-        // rounding: no strict progress, keep the previous simplex
-        if nn >= vv {
-            s.n -= 1;
-            break;
         }
         s.keep(&lambda);
         v = next;
@@ -403,6 +423,38 @@ mod tests {
         // overlapping
         let r = gjk_distance(&c, &c, &Mat3::identity(), &Vec3::new(0.1, 0.0, 0.2), &Vec3::x(), 1e-12);
         assert_eq!(r, Gjk::Overlapping);
+    }
+
+    #[test]
+    fn no_stall_on_random_cylinder_and_box_pairs() {
+        // flat faces and rims: GJK ends on its duality gap, or within 1e-9 m of it where a step
+        // towards a far vertex of a flat face is below rounding (4e-10 m the largest seen; before
+        // the restart, a stall left up to 1.7e-5 m here)
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for k in 0..20_000 {
+            let mut core = |kind: usize| {
+                let (x, y, z) = (0.05 + 0.45 * rnd(), 0.05 + 0.45 * rnd(), 0.05 + 0.45 * rnd());
+                if kind == 0 {
+                    Core::Cylinder { radius: x, half_length: y }
+                } else {
+                    Core::Box { half: Vec3::new(x, y, z) }
+                }
+            };
+            let (a, b) = (core(k % 2), core((k / 2) % 2));
+            let rot = nalgebra::Rotation3::from_euler_angles(6.4 * rnd(), 6.4 * rnd(), 6.4 * rnd()).into_inner();
+            let p = Vec3::new(3.0 * rnd() - 1.5, 3.0 * rnd() - 1.5, 3.0 * rnd() - 1.5);
+            if let Gjk::Separated { gap, .. } = gjk_distance(&a, &b, &rot, &p, &-p, 1e-12) {
+                worst = worst.max(gap);
+            }
+        }
+        assert!(worst <= 1e-9, "largest duality gap at the end {worst:e}");
     }
 
     #[test]
