@@ -350,6 +350,7 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         nf += 1;
     }
     let (mut ha, mut hb) = (NO_HINT, NO_HINT);
+    let mut horizon = [[0usize; 2]; EPA_FACES];
     for _ in 0..EPA_VERTICES {
         // the face nearest the origin, and the support point beyond it
         let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;
@@ -368,7 +369,6 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         // the faces the new point sees go; the edges between a gone face and a kept one (the
         // horizon) are joined to the new point
         w[nw] = x;
-        let mut horizon = [[0usize; 2]; EPA_FACES];
         let mut nh = 0;
         let mut kept = 0;
         for i in 0..nf {

@@ -16,8 +16,35 @@ pub struct HullGraph {
     neighbours: Vec<u32>,
     /// the mean of the vertices (a point inside, GJK's first guess)
     pub centre: Vec3,
-    /// the vertices farthest along +x, -x, +y, -y, +z, -z: the climb's start for a new query
-    extremes: [u32; 6],
+    /// the vertex farthest along the centre direction of each cell of a cube map (6 faces of
+    /// CELLS x CELLS cells; face 2 k + s is the axis k, + for s = 0): the climb's start
+    starts: Vec<u32>,
+}
+
+/// cells per edge of a face of the cube map of climb starts
+const CELLS: usize = 4;
+
+/// the cube map's cell of direction u (u non-zero): face 2 k + s, then row, column
+#[inline]
+fn cell(u: &Vec3) -> usize {
+    let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
+    let (k, m) = if ax >= ay && ax >= az { (0, ax) } else if ay >= az { (1, ay) } else { (2, az) };
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let at = |c: f64| (((c / m + 1.0) * 0.5 * CELLS as f64) as usize).min(CELLS - 1);
+    let face = 2 * k + usize::from(u[k] < 0.0);
+    (face * CELLS + at(u[i])) * CELLS + at(u[j])
+}
+
+/// the centre direction of cube-map cell `c`
+fn cell_direction(c: usize) -> Vec3 {
+    let (face, row, col) = (c / (CELLS * CELLS), (c / CELLS) % CELLS, c % CELLS);
+    let (k, sign) = (face / 2, if face % 2 == 0 { 1.0 } else { -1.0 });
+    let mid = |t: usize| (t as f64 + 0.5) / CELLS as f64 * 2.0 - 1.0;
+    let mut u = Vec3::zeros();
+    u[k] = sign;
+    u[(k + 1) % 3] = mid(row);
+    u[(k + 2) % 3] = mid(col);
+    u
 }
 
 /// a hint that names no vertex: the climb starts from the extreme vertex along u's largest axis
@@ -45,26 +72,26 @@ impl HullGraph {
             }
         }
         let centre = points.iter().sum::<Vec3>() / n.max(1) as f64;
-        let mut extremes = [0u32; 6];
-        for (k, e) in extremes.iter_mut().enumerate() {
-            let (axis, sign) = (k / 2, if k % 2 == 0 { 1.0 } else { -1.0 });
-            let best = (0..n).max_by(|&i, &j| (sign * points[i][axis]).total_cmp(&(sign * points[j][axis])));
-            *e = best.unwrap_or(0) as u32;
-        }
-        HullGraph { points, first, neighbours, centre, extremes }
+        let starts = (0..6 * CELLS * CELLS)
+            .map(|c| {
+                let d = cell_direction(c);
+                (0..n).max_by(|&i, &j| points[i].dot(&d).total_cmp(&points[j].dot(&d))).unwrap_or(0) as u32
+            })
+            .collect();
+        HullGraph { points, first, neighbours, centre, starts }
     }
 
-    /// the climb's start for direction `u` when there is no hint: the extreme vertex along the
-    /// axis of u's largest component
+    /// the climb's start for direction `u` without a hint: the cube map's vertex for u
     #[inline]
     fn start(&self, u: &Vec3) -> usize {
-        let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
-        let (axis, value) = if ax >= ay && ax >= az { (0, u.x) } else if ay >= az { (1, u.y) } else { (2, u.z) };
-        self.extremes[2 * axis + usize::from(value < 0.0)] as usize
+        if !(u.x != 0.0 || u.y != 0.0 || u.z != 0.0) {
+            return 0;
+        }
+        self.starts[cell(u)] as usize
     }
 
     /// the vertex farthest along `u`, climbing from vertex `*hint` (updated; `NO_HINT`: from the
-    /// extreme vertex along u's largest axis): on a convex
+    /// cube map's vertex for u): on a convex
     /// polytope a vertex with no better neighbour is the best of all (the simplex method's
     /// argument), and each step strictly increases u . p, so the climb ends
     #[inline]
