@@ -90,8 +90,12 @@ fn turn(cs: (f64, f64), d: f64) -> (f64, f64) {
     (c / l, s / l)
 }
 
-/// at most this many Newton steps (from the capsules' points 4-6 suffice)
+/// at most this many Newton steps (from the capsules' points 3-5 suffice)
 const NEWTON_STEPS: usize = 16;
+
+/// Newton stops after a step below this [rad]: convergence is quadratic, so the angles are then
+/// within about its square (the certificate decides in any case)
+const LAST_STEP: f64 = 1e-8;
 
 /// the closest points of two circles by Newton's method on their angles, from the points of
 /// each nearest the direction towards `ga` / `gb` (guesses of the other's point)
@@ -115,7 +119,7 @@ fn rim_rim(a: &Circle, b: &Circle, ga: &Vec3, gb: &Vec3) -> Option<(Vec3, Vec3)>
         };
         ua = turn(ua, da);
         ub = turn(ub, db);
-        if da.abs() + db.abs() < 1e-14 {
+        if da.abs() + db.abs() < LAST_STEP {
             break;
         }
     }
@@ -135,7 +139,7 @@ fn rim_side(a: &Circle, b: &Side, gb: &Vec3) -> Option<(Vec3, Vec3)> {
         let h = off(dp).norm_squared() - w.dot(&(p - a.centre));
         let d = if h > 0.0 { -g / h } else { -g / (a.radius * (a.radius + w.norm())) };
         ua = turn(ua, d);
-        if d.abs() < 1e-14 {
+        if d.abs() < LAST_STEP {
             break;
         }
     }
