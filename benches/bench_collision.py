@@ -77,6 +77,9 @@ def bench(name, robot, setup, qs, free, repeat, batch):
     bare.set_pairs([])
     t_bare = per_call(lambda q: rd.collision.DistanceResult._from_raw(bare.distances(robot, q), []), qs, repeat)
     print(f"\n{name}: {len(geom.geometryObjects)} objects, {P} pairs")
+    req = gdata.distanceRequests[0]
+    print(f"  coal: GJK tolerance {req.gjk_tolerance:g}, {req.gjk_variant}, initial guess {req.gjk_initial_guess}"
+          " (no warm start from the last query; robodyn has none either)")
     print(f"  all pair distances   robodyn {t_rd * 1e6:8.1f} us   pin+coal {t_pin * 1e6:8.1f} us   ratio {t_rd / t_pin:.3f}x")
     print(f"  boolean check (free) robodyn {t_rdb * 1e6:8.1f} us   pin+coal {t_pinb * 1e6:8.1f} us   ratio {t_rdb / t_pinb:.3f}x")
     print(f"  distance Jacobian    robodyn {t_jac * 1e6:8.1f} us   = {t_jac / t_rd:.2f}x one distance evaluation")
