@@ -14,6 +14,8 @@ pub struct HullGraph {
     first: Vec<u32>,
     /// vertex indexes
     neighbours: Vec<u32>,
+    /// the neighbours' points, in the order of `neighbours` (a climb step reads them in a row)
+    neighbour_points: Vec<Vec3>,
     /// the mean of the vertices (a point inside, GJK's first guess)
     pub centre: Vec3,
     /// the vertex farthest along the centre direction of each cell of a cube map (6 faces of
@@ -78,7 +80,8 @@ impl HullGraph {
                 (0..n).max_by(|&i, &j| points[i].dot(&d).total_cmp(&points[j].dot(&d))).unwrap_or(0) as u32
             })
             .collect();
-        HullGraph { points, first, neighbours, centre, starts }
+        let neighbour_points = neighbours.iter().map(|&j| points[j as usize]).collect();
+        HullGraph { points, first, neighbours, neighbour_points, centre, starts }
     }
 
     /// the climb's start for direction `u` without a hint: the cube map's vertex for u
@@ -100,11 +103,11 @@ impl HullGraph {
         let mut best = self.points[i].dot(u);
         loop {
             let mut next = i;
-            for &j in &self.neighbours[self.first[i] as usize..self.first[i + 1] as usize] {
-                let d = self.points[j as usize].dot(u);
+            for k in self.first[i] as usize..self.first[i + 1] as usize {
+                let d = self.neighbour_points[k].dot(u);
                 if d > best {
                     best = d;
-                    next = j as usize;
+                    next = self.neighbours[k] as usize;
                 }
             }
             if next == i {
