@@ -17,6 +17,7 @@
 //!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
 //!   point.
 use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
+use crate::collision::cylinder_pair::{cylinder_pair, Cylinder};
 use crate::collision::geometry::GeometryModel;
 use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_distance, Gjk};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
@@ -116,14 +117,41 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
         if r.distance > 0.0 && on_side(a, xa, &r.p_a) && on_side(b, xb, &r.p_b) {
             return Ok(r);
         }
+        // two cylinders off their sides: the rims' and faces' closest points, if certified
+        if let Some(c) = cylinders_off_sides(a, xa, b, xb, &r) {
+            return Ok(c);
+        }
         start = Some(r.p_a - r.p_b);
     }
     gjk_pair(a, xa, b, xb, start)
 }
 
+/// two cylinders whose capsules' closest points `r` (apart) are not both on their sides: the
+/// candidate of `cylinder_pair` where its separating plane certifies it to GJK's tolerance
+fn cylinders_off_sides(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, r: &PairDistance) -> Option<PairDistance> {
+    let (ShapeKind::Cylinder { radius: ra, half_length: ha }, ShapeKind::Cylinder { radius: rb, half_length: hb }) = (&a.kind, &b.kind) else { return None };
+    if !(r.distance > 0.0) {
+        return None;
+    }
+    let (r_ab, p_ab) = relative(xa, xb);
+    let ca = Cylinder { radius: *ra, half_length: *ha, r: Mat3::identity(), p: Vec3::zeros() };
+    let cb = Cylinder { radius: *rb, half_length: *hb, r: r_ab, p: p_ab };
+    let (ga, gb) = (xa.r.tr_mul(&(r.p_a - xa.p)), xa.r.tr_mul(&(r.p_b - xa.p)));
+    let (d, pa, pb) = cylinder_pair(&ca, &cb, &ga, &gb, GJK_TOLERANCE)?;
+    let (pa, pb) = (xa.p + xa.r * pa, xa.p + xa.r * pb);
+    Some(PairDistance { distance: d, p_a: pa, p_b: pb, normal: (pb - pa) / d })
+}
+
 /// the closed form of two swept balls (segment half lengths `ha`, `hb` on z, radii `ra`, `rb`)
 #[inline]
 fn swept_pair(xa: &Se3, ha: f64, ra: f64, xb: &Se3, hb: f64, rb: f64) -> PairDistance {
+    // two spheres: along the centres' segment
+    if ha == 0.0 && hb == 0.0 {
+        let w = xb.p - xa.p;
+        let l = w.norm();
+        let n = if l > 1e-300 { w / l } else { any_normal(&Vec3::z()) };
+        return PairDistance { distance: l - ra - rb, p_a: xa.p + n * ra, p_b: xb.p - n * rb, normal: n };
+    }
     let (a0, a1) = segment(xa, ha);
     let (b0, b1) = segment(xb, hb);
     let (distance, p_a, p_b, normal) = swept_balls(&a0, &a1, ra, &b0, &b1, rb);
@@ -196,54 +224,16 @@ fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Re
     let (r_ab, p_ab) = relative(xa, xb);
     let v0 = first_direction(a, xa, b, &r_ab, &p_ab, start);
     match gjk_distance(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE) {
-        Gjk::Separated { distance, p_a, p_b, gap, .. } => {
+        Gjk::Separated { distance, p_a, p_b, .. } => {
             // grow the cores by their radii along the normal (exact for penetration too)
             let n = (p_b - p_a) / distance;
             let (ma, mb) = (a.margin(), b.margin());
             let world = |p: Vec3| xa.p + xa.r * p;
-            let mut r = PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n };
-            // a stalled GJK (flat faces of cylinders and boxes: up to 4e-6 m above the distance
-            // was seen) is finished by alternating projections between the two shapes
-            if gap > STALL_GAP && r.distance > 0.0 {
-                if let (Some(ga), Some(gb)) = (a.parry(), b.parry()) {
-                    polish(&mut r, ga, &a.parry_frame(xa), gb, &b.parry_frame(xb));
-                }
-            }
-            Ok(r)
+            Ok(PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n })
         }
         Gjk::Overlapping => penetration(a, xa, b, xb),
     }
 }
-
-/// a duality gap [m] above which GJK is taken to have stalled
-const STALL_GAP: f64 = 1e-10;
-
-/// refine the witness points of a separated pair by alternating projections (each point
-/// projected on the other shape: von Neumann's method, which only ever brings them closer)
-fn polish(r: &mut PairDistance, ga: &SharedShape, xa: &Pose, gb: &SharedShape, xb: &Pose) {
-    let (mut pa, mut pb) = (r.p_a, r.p_b);
-    for _ in 0..POLISH_ITERATIONS {
-        let na = nv(ga.project_point(xa, gv(&pb), true).point);
-        let nb = nv(gb.project_point(xb, gv(&na), true).point);
-        // accept only steps that bring the points closer; stop when the distance settles
-        let (before, after) = ((pb - pa).norm(), (nb - na).norm());
-        if after > before {
-            break;
-        }
-        (pa, pb) = (na, nb);
-        if before - after < 1e-15 {
-            break;
-        }
-    }
-    let w = pb - pa;
-    let l = w.norm();
-    if l > 0.0 && l < r.distance {
-        *r = PairDistance { distance: l, p_a: pa, p_b: pb, normal: w / l };
-    }
-}
-
-/// at most this many alternating projections after a stalled GJK
-const POLISH_ITERATIONS: usize = 64;
 
 /// the penetration of shapes whose cores overlap: a sphere's centre inside a hull leaves through
 /// its nearest boundary point (parry's projection); the others by EPA
@@ -387,8 +377,8 @@ mod tests {
             assert!(((r.p_b - r.p_a).norm() - r.distance).abs() < 1e-12);
             assert!(((r.p_b - r.p_a).dot(&r.normal) - r.distance).abs() < 1e-12);
             // the separating plane: the distance is at least the gap between the shapes along n
-            // (1e-8 m, the bound for primitives: a stalled GJK finished by alternating
-            // projections, or a hull pair, can stop a few 1e-9 m above the separating plane)
+            // (1e-8 m, the bound for primitives: GJK restarted on a flat face, or a hull
+            // pair, can stop a few 1e-10 m above the separating plane)
             let lower = -extent(&b, &xb, &-r.normal) - extent(&a, &xa, &r.normal);
             assert!(r.distance - lower < 1e-8, "{:?} {:?}: d {} lower {}", a.kind, b.kind, r.distance, lower);
             // ours is an upper bound (witness points on the shapes) within 1e-5 of the lower bound
@@ -402,7 +392,10 @@ mod tests {
             let c = parry3d_f64::query::contact(&a.parry_frame(&xa), a.parry().unwrap().0.as_ref(), &b.parry_frame(&xb), b.parry().unwrap().0.as_ref(), f64::MAX).unwrap().unwrap();
             // (parry's EPA stops within a relative tolerance on deep overlaps: 2.4e-4 m short of
             // the exact closed form at 0.49 m on two capsules; the move-out check below is exact)
-            assert!((r.distance - c.dist).abs() < 1e-5 + 1e-3 * c.dist.abs(), "{:?} {:?}: depth {} vs parry {}", a.kind, b.kind, r.distance, c.dist);
+            // (two swept balls are our exact closed form, and parry's EPA was seen 1.6e-3 m short
+            // at 0.54 m on two capsules: those rest on the move-out check alone)
+            let exact = a.swept_ball().is_some() && b.swept_ball().is_some();
+            assert!(exact || (r.distance - c.dist).abs() < 1e-5 + 1e-3 * c.dist.abs(), "{:?} {:?}: depth {} vs parry {}", a.kind, b.kind, r.distance, c.dist);
             // (EPA's depth is a lower bound within EPA_TOLERANCE: moved out by it and 2e-6 m more)
             let moved = Se3::new(xb.r, xb.p + r.normal * (2e-6 - r.distance));
             let after = pair_distance(&a, &xa, &b, &moved).unwrap().distance;

@@ -3,7 +3,7 @@
 //! (Ericson, Real-Time Collision Detection, 2005, sect. 5.1.5 and 5.1.6), stopped on the duality
 //! gap |v| - v.w/|v| <= tol (van den Bergen 2003, sect. 4.3.5), which bounds the distance's error.
 //! Everything is in A's frame: B's support point is carried over by the relative pose.
-use crate::collision::support::Core;
+use crate::collision::support::{Core, NO_HINT};
 use crate::math::{Mat3, Vec3};
 
 /// at most this many support points per query (far pairs of curved shapes need ~10-30 at 1e-12)
@@ -141,9 +141,10 @@ fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
 }
 
 impl Simplex {
-    /// set the weights, drop the vertices of weight 0, and return the closest point (None: the
-    /// origin is inside the tetrahedron)
-    fn reduce(&mut self) -> Option<Vec3> {
+    /// the weights of the closest point of the simplex to the origin and that point (None: the
+    /// origin is inside the tetrahedron); the simplex is left as it is
+    #[inline]
+    fn closest(&self) -> Option<([f64; 4], Vec3)> {
         let w = |k: usize| self.v[k].w;
         let lambda: [f64; 4] = match self.n {
             1 => [1.0, 0.0, 0.0, 0.0],
@@ -157,6 +158,16 @@ impl Simplex {
             }
             _ => tetrahedron_weights(&[w(0), w(1), w(2), w(3)])?,
         };
+        let mut x = Vec3::zeros();
+        for k in 0..self.n {
+            x += w(k) * lambda[k];
+        }
+        Some((lambda, x))
+    }
+
+    /// keep the vertices of positive weight, with their weights
+    #[inline]
+    fn keep(&mut self, lambda: &[f64; 4]) {
         let mut kept = 0;
         for k in 0..self.n {
             if lambda[k] > 0.0 {
@@ -166,7 +177,6 @@ impl Simplex {
             }
         }
         self.n = kept;
-        Some((0..kept).map(|k| self.v[k].w * self.lambda[k]).sum())
     }
 
     /// true when `w` is (to rounding) one of the vertices
@@ -219,7 +229,7 @@ fn cso(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb:
 
 /// GJK, with its last simplex (a tetrahedron holding the origin when the cores overlap)
 fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
-    let (mut ha, mut hb) = (0u32, 0u32);
+    let (mut ha, mut hb) = (NO_HINT, NO_HINT);
     let mut support = |d: &Vec3| cso(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
@@ -239,24 +249,45 @@ fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, d
         if s.n > 0 {
             // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance)
             gap = (vv - v.dot(&x.w)) / vv.sqrt();
-            if gap <= tol || s.holds(&x.w) {
+            if gap <= tol {
                 break;
             }
         }
-        let before = s;
-        s.v[s.n] = x;
-        s.n += 1;
-        let full = s;
-        let Some(next) = s.reduce() else { return (Gjk::Overlapping, full) };
+        // the new vertex joins; its simplex's closest point is the next v (the simplex is
+        // reduced to the vertices that carry it only once that point is known to be nearer)
+        let (mut lambda, mut next) = ([1.0, 0.0, 0.0, 0.0], x.w);
+        let mut progress = false;
+        if !s.holds(&x.w) {
+            s.v[s.n] = x;
+            s.n += 1;
+            let Some((l, c)) = s.closest() else { return (Gjk::Overlapping, s) };
+            (lambda, next) = (l, c);
+            progress = next.norm_squared() < vv;
+            if !progress {
+                s.n -= 1;
+            }
+        }
+        // a repeated vertex or no strict progress while the gap is open: the simplex has lost
+        // its closest point to rounding (a nearly flat triangle or tetrahedron); GJK restarts
+        // from the segment between its closest point (a point of A - B, with its points on A
+        // and B) and x, whose closest point is strictly nearer while v.x < |v|^2
+        if !progress && s.n > 0 {
+            let (pa, pb) = s.witnesses();
+            s.v[0] = Vertex { w: v, a: pa, b: pb };
+            s.v[1] = x;
+            s.n = 2;
+            (lambda, next) = s.closest().unwrap_or(([1.0, 0.0, 0.0, 0.0], v));
+            if next.norm_squared() >= vv {
+                s.n = 1;
+                s.lambda[0] = 1.0;
+                break;
+            }
+        }
         let nn = next.norm_squared();
         if nn <= OVERLAP * OVERLAP {
-            return (Gjk::Overlapping, full);
+            return (Gjk::Overlapping, s);
         }
-        // rounding: no strict progress, keep the previous simplex
-        if nn >= vv {
-            s = before;
-            break;
-        }
+        s.keep(&lambda);
         v = next;
         vv = nn;
         // an upper bound below the threshold decides
@@ -318,7 +349,8 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         faces[nf] = f;
         nf += 1;
     }
-    let (mut ha, mut hb) = (0u32, 0u32);
+    let (mut ha, mut hb) = (NO_HINT, NO_HINT);
+    let mut horizon = [[0usize; 2]; EPA_FACES];
     for _ in 0..EPA_VERTICES {
         // the face nearest the origin, and the support point beyond it
         let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;
@@ -337,7 +369,6 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         // the faces the new point sees go; the edges between a gone face and a kept one (the
         // horizon) are joined to the new point
         w[nw] = x;
-        let mut horizon = [[0usize; 2]; EPA_FACES];
         let mut nh = 0;
         let mut kept = 0;
         for i in 0..nf {
@@ -392,6 +423,38 @@ mod tests {
         // overlapping
         let r = gjk_distance(&c, &c, &Mat3::identity(), &Vec3::new(0.1, 0.0, 0.2), &Vec3::x(), 1e-12);
         assert_eq!(r, Gjk::Overlapping);
+    }
+
+    #[test]
+    fn no_stall_on_random_cylinder_and_box_pairs() {
+        // flat faces and rims: GJK ends on its duality gap, or within 1e-9 m of it where a step
+        // towards a far vertex of a flat face is below rounding (4e-10 m the largest seen; before
+        // the restart, a stall left up to 1.7e-5 m here)
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for k in 0..20_000 {
+            let mut core = |kind: usize| {
+                let (x, y, z) = (0.05 + 0.45 * rnd(), 0.05 + 0.45 * rnd(), 0.05 + 0.45 * rnd());
+                if kind == 0 {
+                    Core::Cylinder { radius: x, half_length: y }
+                } else {
+                    Core::Box { half: Vec3::new(x, y, z) }
+                }
+            };
+            let (a, b) = (core(k % 2), core((k / 2) % 2));
+            let rot = nalgebra::Rotation3::from_euler_angles(6.4 * rnd(), 6.4 * rnd(), 6.4 * rnd()).into_inner();
+            let p = Vec3::new(3.0 * rnd() - 1.5, 3.0 * rnd() - 1.5, 3.0 * rnd() - 1.5);
+            if let Gjk::Separated { gap, .. } = gjk_distance(&a, &b, &rot, &p, &-p, 1e-12) {
+                worst = worst.max(gap);
+            }
+        }
+        assert!(worst <= 1e-9, "largest duality gap at the end {worst:e}");
     }
 
     #[test]

@@ -14,7 +14,43 @@ pub struct HullGraph {
     first: Vec<u32>,
     /// vertex indexes
     neighbours: Vec<u32>,
+    /// the neighbours' points, in the order of `neighbours` (a climb step reads them in a row)
+    neighbour_points: Vec<Vec3>,
+    /// the mean of the vertices (a point inside, GJK's first guess)
+    pub centre: Vec3,
+    /// the vertex farthest along the centre direction of each cell of a cube map (6 faces of
+    /// CELLS x CELLS cells; face 2 k + s is the axis k, + for s = 0): the climb's start
+    starts: Vec<u32>,
 }
+
+/// cells per edge of a face of the cube map of climb starts
+const CELLS: usize = 4;
+
+/// the cube map's cell of direction u (u non-zero): face 2 k + s, then row, column
+#[inline]
+fn cell(u: &Vec3) -> usize {
+    let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
+    let (k, m) = if ax >= ay && ax >= az { (0, ax) } else if ay >= az { (1, ay) } else { (2, az) };
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let at = |c: f64| (((c / m + 1.0) * 0.5 * CELLS as f64) as usize).min(CELLS - 1);
+    let face = 2 * k + usize::from(u[k] < 0.0);
+    (face * CELLS + at(u[i])) * CELLS + at(u[j])
+}
+
+/// the centre direction of cube-map cell `c`
+fn cell_direction(c: usize) -> Vec3 {
+    let (face, row, col) = (c / (CELLS * CELLS), (c / CELLS) % CELLS, c % CELLS);
+    let (k, sign) = (face / 2, if face % 2 == 0 { 1.0 } else { -1.0 });
+    let mid = |t: usize| (t as f64 + 0.5) / CELLS as f64 * 2.0 - 1.0;
+    let mut u = Vec3::zeros();
+    u[k] = sign;
+    u[(k + 1) % 3] = mid(row);
+    u[(k + 2) % 3] = mid(col);
+    u
+}
+
+/// a hint that names no vertex: the climb starts from the extreme vertex along u's largest axis
+pub const NO_HINT: u32 = u32::MAX;
 
 impl HullGraph {
     /// the graph of `points` with the undirected `edges` (vertex index pairs)
@@ -37,23 +73,41 @@ impl HullGraph {
                 at[from as usize] += 1;
             }
         }
-        HullGraph { points, first, neighbours }
+        let centre = points.iter().sum::<Vec3>() / n.max(1) as f64;
+        let starts = (0..6 * CELLS * CELLS)
+            .map(|c| {
+                let d = cell_direction(c);
+                (0..n).max_by(|&i, &j| points[i].dot(&d).total_cmp(&points[j].dot(&d))).unwrap_or(0) as u32
+            })
+            .collect();
+        let neighbour_points = neighbours.iter().map(|&j| points[j as usize]).collect();
+        HullGraph { points, first, neighbours, neighbour_points, centre, starts }
     }
 
-    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated): on a convex
+    /// the climb's start for direction `u` without a hint: the cube map's vertex for u
+    #[inline]
+    fn start(&self, u: &Vec3) -> usize {
+        if !(u.x != 0.0 || u.y != 0.0 || u.z != 0.0) {
+            return 0;
+        }
+        self.starts[cell(u)] as usize
+    }
+
+    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated; `NO_HINT`: from the
+    /// cube map's vertex for u): on a convex
     /// polytope a vertex with no better neighbour is the best of all (the simplex method's
     /// argument), and each step strictly increases u . p, so the climb ends
     #[inline]
     pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
-        let mut i = *hint as usize;
+        let mut i = if *hint == NO_HINT { self.start(u) } else { *hint as usize };
         let mut best = self.points[i].dot(u);
         loop {
             let mut next = i;
-            for &j in &self.neighbours[self.first[i] as usize..self.first[i + 1] as usize] {
-                let d = self.points[j as usize].dot(u);
+            for k in self.first[i] as usize..self.first[i + 1] as usize {
+                let d = self.neighbour_points[k].dot(u);
                 if d > best {
                     best = d;
-                    next = j as usize;
+                    next = self.neighbours[k] as usize;
                 }
             }
             if next == i {
@@ -130,7 +184,7 @@ impl Core {
     #[inline]
     pub fn centre(&self) -> Vec3 {
         match self {
-            Core::Hull(g) => g.points.iter().sum::<Vec3>() / g.points.len().max(1) as f64,
+            Core::Hull(g) => g.centre,
             _ => Vec3::zeros(),
         }
     }
@@ -151,8 +205,11 @@ mod tests {
             .collect();
         let s = crate::collision::Shape::convex(&pts).unwrap();
         let Core::Hull(g) = s.core() else { panic!("a hull") };
-        let mut hint = 0;
+        let mut hint = NO_HINT;
         for k in 0..500 {
+            if k % 7 == 0 {
+                hint = NO_HINT;
+            }
             let u = Vec3::new((k as f64 * 0.37).sin(), (k as f64 * 0.91).cos(), (k as f64 * 0.13).sin() - 0.2);
             let p = g.support(&u, &mut hint);
             let best = g.points.iter().map(|q| q.dot(&u)).fold(f64::MIN, f64::max);
