@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use robodyn::dynamics::options::DynOptions;
 use robodyn::motion::path::CubicPath;
+use robodyn::motion::spline::{cubic_spline, Boundary, EndCondition};
 use robodyn::motion::toppra::{self, Bounds, Limits, Options, Robot, Scheme, Solution, ToolSpeed, UserRows};
 use robodyn::{Data, Error};
 
@@ -121,6 +122,31 @@ fn _time_optimal_sample<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: 
     })
 }
 
+/// one end condition: None (not-a-knot) or (order 1 or 2, n values)
+fn end_condition(obj: Option<&Bound<'_, PyAny>>) -> PyResult<EndCondition> {
+    let Some(o) = obj.filter(|o| !o.is_none()) else { return Ok(EndCondition::NotAKnot) };
+    let (order, v): (usize, Bound<'_, PyAny>) = o.extract()?;
+    let v = values(&v, "spline end derivative")?;
+    match order {
+        1 => Ok(EndCondition::FirstDerivative(v)),
+        2 => Ok(EndCondition::SecondDerivative(v)),
+        other => Err(err(Error::OutOfRange { what: "spline end condition".into(), detail: format!("expected a derivative order 1 or 2, got {other}") })),
+    }
+}
+
+/// The C2 cubic spline through waypoints `y` (m, n) at `x` (m,): (breaks (m,), coef (m-1, n, 4)
+/// ascending powers); `start`/`end` None (not-a-knot) or (order, values), or `periodic`.
+#[pyfunction]
+#[pyo3(signature = (x, y, n, start=None, end=None, periodic=false))]
+fn _cubic_spline<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, y: &Bound<'py, PyAny>, n: usize, start: Option<&Bound<'py, PyAny>>, end: Option<&Bound<'py, PyAny>>, periodic: bool) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>)> {
+    crate::errors::guarded("spline_path", || {
+        let bc = if periodic { Boundary::Periodic } else { Boundary::Ends(end_condition(start)?, end_condition(end)?) };
+        let p = cubic_spline(&values(x, "s")?, &values(y, "waypoints")?, n, &bc).map_err(err)?;
+        let k = p.breaks.len() - 1;
+        Ok((p.breaks.into_pyarray(py), PyArray1::from_vec(py, p.coef).reshape([k, n, 4])?.into_any()))
+    })
+}
+
 /// The automatic grid: at least `min_points` points, every breakpoint of the path among them.
 #[pyfunction]
 fn _toppra_grid<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, min_points: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
@@ -132,6 +158,7 @@ fn _toppra_grid<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, min_points: us
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_toppra_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(_cubic_spline, m)?)?;
     m.add_function(wrap_pyfunction!(_time_optimal, m)?)?;
     m.add_function(wrap_pyfunction!(_time_optimal_sample, m)?)?;
     Ok(())

@@ -63,12 +63,23 @@ def register(subparsers):
     topp = p.add_argument_group(
         "time-optimal motion along waypoints (TOPP-RA)",
         "The fastest motion along the C2 spline through the waypoints within --vmax, --amax and the model's "
-        "torque limits scaled by --tau-scale; --plot also writes the phase plane (NAME_phase.png).  Example: "
-        "robodyn traj panda.urdf --waypoints w.csv --time-optimal --vmax 2 --amax 5 --tau-scale 0.8 --plot out.png")
+        "torque limits scaled by --tau-scale (and the tool's linear speed within --tool-speed); --plot also writes "
+        "the phase plane (NAME_phase.png).  With --blend D the path is straight lines in joint space between the "
+        "waypoints, each corner cut by a parabolic blend that passes within D of it (Kunz & Stilman 2012), instead "
+        "of the spline.  Examples: "
+        "robodyn traj panda.urdf --waypoints w.csv --time-optimal --vmax 2 --amax 5 --tau-scale 0.8 --plot out.png; "
+        "robodyn traj panda.urdf --waypoints w.csv --time-optimal --amax 5 --tool-speed 0.25 --blend 0.05")
     topp.add_argument("--time-optimal", action="store_true", help="time the path through --waypoints optimally")
     topp.add_argument("--tau-scale", type=float, metavar="F",
                       help="torque limits: F x the model's (URDF effort) limits (default: no torque limit)")
     topp.add_argument("--gridpoints", type=int, metavar="N", help="TOPP-RA grid size (default 100, more is finer)")
+    topp.add_argument("--tool-speed", type=float, metavar="V",
+                      help="limit the linear speed of the tool frame's origin (the robot's tool, or --tip) to V m/s, "
+                           "e.g. 0.25 for work beside people")
+    topp.add_argument("--blend", type=float, metavar="D",
+                      help="straight joint-space lines between the waypoints, each corner blended within D of it "
+                           "(joint-space distance: rad for revolute, m for prismatic joints), e.g. 0.05; default: "
+                           "the C2 spline through the waypoints")
     p.add_argument("--profile", default="quintic",
                    choices=["quintic", "trapezoid", "trapezoidal", "lspb", "cycloidal", "quartic", "cubic",
                             "harmonic", "double-s", "double_s"],
@@ -259,6 +270,9 @@ def _time_optimal(args, robot, vmax, amax):
 
     if not args.time_optimal:
         raise ValueError("--waypoints needs --time-optimal (the fastest motion along them)")
+    for flag, v, what in (("--tool-speed", args.tool_speed, "speed > 0 m/s"), ("--blend", args.blend, "distance > 0")):
+        if v is not None and not (np.isfinite(v) and v > 0):
+            raise ValueError(f"{flag}: expected a finite {what}, got {v:g}")
     text = __import__("pathlib").Path(args.waypoints).read_text()
     w = np.array([[float(x) for x in line.replace(",", " ").split()] for line in text.splitlines()
                   if line.strip() and not line.lstrip().startswith("#")])
@@ -272,12 +286,12 @@ def _time_optimal(args, robot, vmax, amax):
         if not np.all(np.isfinite(tmax)):
             raise ValueError(f"--tau-scale: {robot.name} has no torque limits in its model (URDF <limit effort=...>)")
         tau = args.tau_scale * tmax
-    if vmax is None and amax is None and tau is None:
+    if vmax is None and amax is None and tau is None and args.tool_speed is None:
         vmax = _model_vmax(robot)
         if vmax is None:
-            raise ValueError("--time-optimal needs --vmax, --amax or --tau-scale")
+            raise ValueError("--time-optimal needs --vmax, --amax, --tau-scale or --tool-speed")
     return rt.time_optimal(w, robot, vlim=vmax, alim=amax, tau_limits=tau, gridpoints=args.gridpoints,
-                           dt=1.0 / args.rate if args.rate else None)
+                           dt=1.0 / args.rate if args.rate else None, tool_speed=args.tool_speed, blend=args.blend)
 
 
 def _run(args, robot, fmt_values, joint_units) -> int:
@@ -289,6 +303,11 @@ def _run(args, robot, fmt_values, joint_units) -> int:
         # fail before planning when an output cannot be written
         if out is not None and not __import__("pathlib").Path(out).resolve().parent.is_dir():
             raise ValueError(f"{flag}: no such folder for {out!r}")
+    if not args.waypoints:
+        for flag, v in (("--tool-speed", args.tool_speed), ("--blend", args.blend), ("--tau-scale", args.tau_scale)):
+            if v is not None:
+                raise ValueError(f"{flag} belongs to --waypoints FILE --time-optimal (the fastest motion along "
+                                 "waypoints)")
     traj, path = _plan(args, robot, profile)
     if args.rate and path is None:
         traj = traj.sample(args.rate)
@@ -312,10 +331,14 @@ def _run(args, robot, fmt_values, joint_units) -> int:
     kind = f"line ({profile})" if path is not None else f"ptp {profile} (sync={args.sync})"
     if args.waypoints:
         kind = f"time-optimal along {args.waypoints}"
+        if args.blend is not None:
+            kind += f" (corners blended within {args.blend:g})"
     print(f"{robot.name}: {kind}, duration {traj.duration:.4f} s, {len(traj.t)} samples")
     print(f"  peak |qd| : {fmt_values(np.abs(qd).max(0), joint_units(robot, 1))}")
     print(f"  peak |qdd|: {fmt_values(np.abs(qdd).max(0), joint_units(robot, 2))}")
     print(f"  q(end)    : {fmt_values(q[-1], joint_units(robot, 0))}")
+    if args.waypoints and args.tool_speed is not None:
+        print(f"  peak tool speed: {traj.tool_speed(t).max():.4g} m/s (limit {args.tool_speed:g} m/s)")
     for v in off:
         print(f"  outside the joint limits (--no-limits): {v}")
     for v in traj.info.get("violations", []) or []:

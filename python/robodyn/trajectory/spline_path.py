@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import _core
 from ..errors import NonFiniteError, RangeError, ShapeError
 
 
@@ -46,17 +47,23 @@ class SplinePath:
         self.coef = np.ascontiguousarray(coef, dtype=float)
         self.n = self.coef.shape[1]
         self.waypoints = waypoints
-        from scipy.interpolate import PPoly
+        self._pp = None  # scipy's PPoly of the same pieces, made at the first evaluation
 
-        # scipy's layout: c[3 - p, k, j]
-        self._pp = PPoly(self.coef.transpose(2, 0, 1)[::-1].copy(), self.breaks)
+    @property
+    def ppoly(self):
+        """the path as a scipy ``PPoly`` (coefficients c[3 - p, k, j])"""
+        if self._pp is None:
+            from scipy.interpolate import PPoly
+
+            self._pp = PPoly(self.coef.transpose(2, 0, 1)[::-1].copy(), self.breaks)
+        return self._pp
 
     @property
     def domain(self):
         return float(self.breaks[0]), float(self.breaks[-1])
 
     def __call__(self, s, nu=0):
-        return self._pp(s, nu)
+        return self.ppoly(s, nu)
 
     def __repr__(self):
         return f"SplinePath(n={self.n}, segments={len(self.breaks) - 1}, s in [{self.breaks[0]:.6g}, {self.breaks[-1]:.6g}])"
@@ -65,7 +72,10 @@ class SplinePath:
 def spline_path(waypoints, s=None, bc_type="not-a-knot"):
     """The C2 cubic spline through ``waypoints`` ((m, n), rad or m) at path parameters ``s``
     ((m,), increasing; default ``linspace(0, 1, m)``), equal to
-    ``scipy.interpolate.CubicSpline(s, waypoints, bc_type=bc_type)``.
+    ``scipy.interpolate.CubicSpline(s, waypoints, bc_type=bc_type)`` to rounding (~1e-15) and built
+    in Rust (one tridiagonal solve per joint). ``bc_type``: 'not-a-knot', 'clamped' (q' = 0),
+    'natural' (q'' = 0), 'periodic', or a pair (start, end) of those names (not 'periodic') or of
+    ``(order, values)`` with order 1 (q') or 2 (q'') and one value per joint (or one for all).
 
     >>> import numpy as np, robodyn.trajectory as rt
     >>> from scipy.interpolate import CubicSpline
@@ -73,8 +83,6 @@ def spline_path(waypoints, s=None, bc_type="not-a-knot"):
     >>> bool(np.allclose(rt.spline_path(w)(0.3), CubicSpline(np.linspace(0, 1, 4), w)(0.3), atol=1e-15))
     True
     """
-    from scipy.interpolate import CubicSpline
-
     w = np.asarray(waypoints, dtype=float)
     if w.ndim == 1:
         w = w[:, None]
@@ -88,8 +96,50 @@ def spline_path(waypoints, s=None, bc_type="not-a-knot"):
         raise ShapeError(f"spline_path: s must have one value per waypoint ({w.shape[0]},), got {sv.shape}")
     if not np.all(np.isfinite(sv)) or np.any(np.diff(sv) <= 0):
         raise RangeError(f"spline_path: s must be finite and increasing, got {sv.tolist()}")
-    cs = CubicSpline(sv, w, bc_type=bc_type)
-    return SplinePath(cs.x, _ascending(cs.c), waypoints=w)
+    return _spline(sv, w, bc_type, waypoints=w)
+
+
+#: the named end conditions: (order, value) or None for not-a-knot
+_NAMED_ENDS = {"not-a-knot": None, "clamped": (1, 0.0), "natural": (2, 0.0)}
+
+
+def _end(bc, n):
+    """one end condition for the Rust spline: None (not-a-knot) or (order, values (n,))"""
+    if isinstance(bc, str):
+        if bc not in _NAMED_ENDS:
+            raise RangeError(f"spline_path: bc_type end {bc!r} is not one of 'not-a-knot', 'clamped', 'natural' "
+                             f"or (order, values) ('periodic' goes alone, for both ends)")
+        bc = _NAMED_ENDS[bc]
+        return None if bc is None else (bc[0], np.full(n, bc[1]))
+    try:
+        order, value = bc
+    except (TypeError, ValueError):
+        raise ShapeError(f"spline_path: a bc_type end must be a name or (order, values), got {bc!r}") from None
+    if order not in (1, 2):
+        raise RangeError(f"spline_path: the derivative order of a bc_type end must be 1 or 2, got {order!r}")
+    v = np.asarray(value, dtype=float)
+    if v.ndim == 0:
+        v = np.full(n, float(v))
+    if v.shape != (n,):
+        raise ShapeError(f"spline_path: the bc_type end values must be one per joint ({n},) or one for all, got shape {v.shape}")
+    return int(order), np.ascontiguousarray(v)
+
+
+def _spline(sv, w, bc_type, waypoints=None):
+    """the Rust spline through w (m, n) at sv (m,) as a SplinePath"""
+    n = w.shape[1]
+    if isinstance(bc_type, str) and bc_type == "periodic":
+        ends, periodic = (None, None), True
+    elif isinstance(bc_type, str):
+        ends, periodic = (_end(bc_type, n), _end(bc_type, n)), False
+    else:
+        try:
+            start, end = bc_type
+        except (TypeError, ValueError):
+            raise ShapeError(f"spline_path: bc_type must be a name or a pair (start, end), got {bc_type!r}") from None
+        ends, periodic = (_end(start, n), _end(end, n)), False
+    breaks, coef = _core._cubic_spline(sv, np.ascontiguousarray(w), n, ends[0], ends[1], periodic)
+    return SplinePath(breaks, coef, waypoints=waypoints)
 
 
 def _ascending(c):
@@ -108,16 +158,13 @@ def _ascending(c):
 def _from_trajectory(tr, samples=None):
     """a Trajectory q(t) as a path: the cubic spline through its samples, s = t / duration,
     with its end velocities"""
-    from scipy.interpolate import CubicSpline
-
     if tr.duration <= 0:
         raise RangeError("path: the trajectory has zero duration")
     m = samples or max(201, len(tr.t))
     t = np.linspace(0.0, tr.duration, m)
     q, qd, _ = (np.reshape(a, (m, tr.n)) for a in tr.evaluate(t))
     s = t / tr.duration
-    cs = CubicSpline(s, q, bc_type=((1, qd[0] * tr.duration), (1, qd[-1] * tr.duration)))
-    return SplinePath(cs.x, _ascending(cs.c))
+    return _spline(s, q, ((1, qd[0] * tr.duration), (1, qd[-1] * tr.duration)))
 
 
 def as_path(path, blend=None):

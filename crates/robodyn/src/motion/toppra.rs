@@ -160,10 +160,11 @@ pub struct Robot<'a> {
     pub opts: DynOptions,
 }
 
-/// q' and q'' of every joint at every gridpoint, the torque coefficients a, b, c and the
+/// q, q' and q'' of every joint at every gridpoint, the torque coefficients a, b, c and the
 /// viscous slope k = Fv q' (each (N+1, n)), the tool's speed per unit path speed (N+1,)
 struct Coeffs {
     n: usize,
+    q: Vec<f64>,
     dq: Vec<f64>,
     ddq: Vec<f64>,
     ta: Vec<f64>,
@@ -213,38 +214,58 @@ fn check_bounds(what: &str, b: &Bounds, n: usize, straddle_zero: bool) -> Result
     Ok(())
 }
 
-/// q', q'' and the torque coefficients at every gridpoint (three RNEA calls per gridpoint)
+/// the torque coefficients of every gridpoint, rows (N+1, n) of q, q', q'': c = g(q) =
+/// RNEA(q, 0, 0), a = M q' = RNEA_0(q, 0, q'), b = M q'' + C(q, q') q' = RNEA_0(q, q', q'')
+/// (RNEA_0 without gravity; armature in a and b, friction apart). A revolute-z chain runs the
+/// batched kernel (`kernels::rnea_rows`, 4 gridpoints per AVX2 register), other robots one
+/// gridpoint at a time.
 #[allow(clippy::too_many_arguments)]
-fn fill_coeffs(path: &CubicPath, grid: &[f64], lim: &Limits, mut robot: Option<&mut Robot>, c: &mut Coeffs, q: &mut [f64], zero: &[f64], t0: &mut [f64], t1: &mut [f64]) {
+fn torque_coeffs(rb: &mut Robot, q: &[f64], dq: &[f64], ddq: &[f64], ta: &mut [f64], tb: &mut [f64], tc: &mut [f64]) {
+    let model = rb.model;
+    let n = model.nv();
+    let weight = DynOptions { friction: false, armature: false, ..rb.opts };
+    let inertial = DynOptions { friction: false, gravity: Vec3::zeros(), ..rb.opts };
+    if let Some(chain) = &model.derived.rz {
+        use crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows;
+        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, false, &weight, tc);
+        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, true, &inertial, ta);
+        inverse_dynamics_rows(model, chain, q, dq, n, ddq, n, true, true, &inertial, tb);
+        return;
+    }
+    let zero = vec![0.0; n];
+    for i in 0..q.len() / n {
+        let r = i * n..(i + 1) * n;
+        let (qi, dqi) = (&q[r.clone()], &dq[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, &zero, &zero, &weight, None, &mut tc[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, &zero, dqi, &inertial, None, &mut ta[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, dqi, &ddq[r.clone()], &inertial, None, &mut tb[r]);
+    }
+}
+
+/// q, q', q'' and the torque and tool-speed coefficients at every gridpoint
+fn fill_coeffs(path: &CubicPath, grid: &[f64], lim: &Limits, robot: Option<&mut Robot>, c: &mut Coeffs) {
     let n = c.n;
     for (i, &s) in grid.iter().enumerate() {
         let r = i * n..(i + 1) * n;
-        path.eval(s, q, &mut c.dq[r.clone()], &mut c.ddq[r.clone()]);
-        let Some(rb) = robot.as_deref_mut() else { continue };
-        let data = &mut *rb.data;
-        if let Some(ts) = &lim.tool_speed {
-            c.tool[i] = tool_rate(rb.model, data, q, &c.dq[r.clone()], &ts.point);
+        path.eval(s, &mut c.q[r.clone()], &mut c.dq[r.clone()], &mut c.ddq[r]);
+    }
+    let Some(rb) = robot else { return };
+    if let Some(ts) = &lim.tool_speed {
+        for i in 0..grid.len() {
+            let r = i * n..(i + 1) * n;
+            c.tool[i] = tool_rate(rb.model, rb.data, &c.q[r.clone()], &c.dq[r], &ts.point);
         }
-        if lim.tau.is_none() {
-            continue;
-        }
-        // c = g(q); a = RNEA(q, 0, q') - g; b = RNEA(q, q', q'') - g (armature in a and b)
-        let rigid = DynOptions { friction: false, ..rb.opts };
-        inverse_dynamics(rb.model, data, q, zero, zero, &rigid, None, &mut c.tc[r.clone()]);
-        inverse_dynamics(rb.model, data, q, zero, &c.dq[r.clone()], &rigid, None, t0);
-        inverse_dynamics(rb.model, data, q, &c.dq[r.clone()], &c.ddq[r.clone()], &rigid, None, t1);
-        for j in 0..n {
-            let k = i * n + j;
-            c.ta[k] = t0[j] - c.tc[k];
-            c.tb[k] = t1[j] - c.tc[k];
-            let joint = &rb.model.joints[j];
-            if rb.opts.friction {
-                // Coulomb and offset signed by the direction of motion (s_dot >= 0), viscous apart
-                c.tc[k] += friction(joint, c.dq[k]) - joint.viscous * c.dq[k];
-                c.kv[k] = joint.viscous * c.dq[k];
-            } else {
-                c.kv[k] = 0.0;
-            }
+    }
+    if lim.tau.is_none() {
+        return;
+    }
+    torque_coeffs(rb, &c.q, &c.dq, &c.ddq, &mut c.ta, &mut c.tb, &mut c.tc);
+    for k in 0..c.tc.len() {
+        let joint = &rb.model.joints[k % n];
+        if rb.opts.friction {
+            // Coulomb and offset signed by the direction of motion (s_dot >= 0), viscous apart
+            c.tc[k] += friction(joint, c.dq[k]) - joint.viscous * c.dq[k];
+            c.kv[k] = joint.viscous * c.dq[k];
         }
     }
 }
@@ -700,9 +721,8 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     let t_start = Instant::now();
     // every buffer, sized once
     let z = || vec![0.0; np * n];
-    let mut c = Coeffs { n, dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
-    let (mut q, zero, mut t0, mut t1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c, &mut q, &zero, &mut t0, &mut t1);
+    let mut c = Coeffs { n, q: z(), dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
+    fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c);
     let viscous = lim.tau.is_some() && c.kv.iter().any(|&k| k != 0.0);
     let t_dyn = t_start.elapsed().as_secs_f64();
     let mut sol = Solution { grid: grid.to_vec(), x: vec![0.0; np], u: vec![0.0; np], t: vec![0.0; np], k_lo: vec![0.0; np], k_hi: vec![0.0; np], mvc: vec![0.0; np], ..Default::default() };
