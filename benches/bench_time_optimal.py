@@ -5,8 +5,11 @@ Paths: cubic splines through 5 random waypoints within 60 % of the joint ranges;
 Panda's datasheet velocities and accelerations, plus torque limits that bind (1.25 x the largest
 gravity torque on the path, at least 30 % of the datasheet). Both run on the same grid
 (N = 100, 500, 1000 gridpoints, interpolation scheme) without robodyn's dense check, so the two
-do the same work; the durations are compared, and robodyn's default (with the dense check) is
-timed too. Per gridpoint cost split: dynamics (the three RNEA calls), LPs, output.
+do the same work; the durations are compared. "public ms" times robodyn's public call
+`rt.time_optimal(rt.spline_path(w), ...)` (argument checks, the dense check between gridpoints,
+the Trajectory). Per gridpoint cost split of the timed call: dynamics (the torque coefficients:
+three batched RNEA passes), LPs (backward and forward passes), the rest (the spline, argument
+conversion, the output arrays, sampling 64 times).
 
 The case "v+a+user" adds a user second-order constraint (the weighted joint acceleration
 w . qdd in [-6, 6], w = (1, -1, 1, -1, 1, -1, 1)): robodyn's PathConstraint (rows built from the
@@ -58,17 +61,19 @@ def robodyn_user(w, grid, check=False):
     rows = (np.ascontiguousarray(p(grid, 1) @ WEIGHTS)[:, None], np.ascontiguousarray(p(grid, 2) @ WEIGHTS)[:, None],
             np.zeros((m, 1)), np.full((m, 1), -USER_BOUND), np.full((m, 1), USER_BOUND))
     sol = rd._core._time_optimal(p.breaks, p.coef, p.n, grid, np.stack([-VMAX, VMAX]), np.stack([-AMAX, AMAX]), None,
-                                 None, "interpolation", 0.0, 0.0, False, 4 if check else 0, constraints=rows)
+                                 None, "interpolation", 0.0, 0.0, False, 4 if check else 0, constraints=rows,
+                                 mvc=False)
     return float(sol["t"][-1]), sol
 
 
 def best(f, reps):
-    ts = []
+    """the fastest of reps runs and its output"""
+    runs = []
     for _ in range(reps):
         t0 = time.perf_counter()
         out = f()
-        ts.append(time.perf_counter() - t0)
-    return min(ts), out
+        runs.append((time.perf_counter() - t0, out))
+    return min(runs, key=lambda r: r[0])
 
 
 def main():
@@ -82,8 +87,8 @@ def main():
     paths = [random_waypoints(robot, rng) for _ in range(2 if args.quick else args.paths)]
     reps = 2 if args.quick else 3
     print(f"TOPP-RA on the Panda, {len(paths)} random 5-waypoint paths, best of {reps}; load: {os.getloadavg()[0]:.1f}")
-    print(f"{'case':<10}{'N':>6}{'toppra ms':>11}{'robodyn ms':>12}{'ratio':>9}{'+check ms':>11}"
-          f"{'max |dT|/T':>12}{'ns/gp dyn':>11}{'ns/gp LP':>10}{'ns/gp out':>11}")
+    print(f"{'case':<10}{'N':>6}{'toppra ms':>11}{'robodyn ms':>12}{'ratio':>9}{'public ms':>11}"
+          f"{'max |dT|/T':>12}{'ns/gp dyn':>11}{'ns/gp LP':>10}{'ns/gp rest':>11}")
     for case in ("v+a", "v+a+tau", "v+a+user"):
         for N in (100, 500, 1000):
             tp, tr_, tc, dts, split = [], [], [], [], np.zeros(3)
@@ -104,8 +109,11 @@ def main():
                     rd._core._time_optimal_sample(p.breaks, p.coef, p.n, sol["grid"], sol["x"], sol["u"], sol["t"], tt)
                     return d, sol
                 t_ours, (d_ours, sol) = best(ours, reps)
-                t_chk, _ = best(lambda: robodyn_user(w, grid, True) if user else
-                                robodyn_duration(robot, w, grid, VMAX, AMAX, tau, check=True), reps)
+                # the public call: validation, the dense check (robodyn's default), the Trajectory
+                cons = [rt.PathConstraint((p(grid, 1) @ WEIGHTS)[:, None], (p(grid, 2) @ WEIGHTS)[:, None], 0.0, -USER_BOUND,
+                                         USER_BOUND)]
+                t_chk, _ = best(lambda: rt.time_optimal(rt.spline_path(w), robot, VMAX, AMAX, tau, gridpoints=grid,
+                                                        friction=False, constraints=cons if user else None), reps)
                 tp.append(t_peer)
                 tr_.append(t_ours)
                 tc.append(t_chk)

@@ -86,7 +86,8 @@ def test_phase_plot_and_controllable_set(tmp_path):
     sol = tr.solution
     x = sol["x"]
     assert np.all(sol["k_lo"] <= x + 1e-12) and np.all(x <= sol["k_hi"] + 1e-12)
-    assert np.all(sol["k_hi"] <= sol["mvc"] * (1 + 1e-9) + 1e-12)
+    assert len(sol["mvc"]) == 0  # computed when asked for
+    assert np.all(sol["k_hi"] <= tr.mvc * (1 + 1e-9) + 1e-12) and len(sol["mvc"]) == len(x)
     fig = tr.plot_phase(tmp_path / "phase.png")
     assert (tmp_path / "phase.png").stat().st_size > 10000 and len(fig.axes[0].lines) == 2
 

@@ -75,7 +75,7 @@ def robodyn_duration(robot, waypoints, grid, vlim, alim, tau=None, scheme="inter
     sol = rd._core._time_optimal(p.breaks, p.coef, p.n, grid, np.stack([-vlim, vlim]) if vlim is not None else None,
                                  np.stack([-alim, alim]) if alim is not None else None,
                                  np.stack([-tau, tau]) if tau is not None else None, robot if tau is not None else None,
-                                 scheme, 0.0, 0.0, False, 4 if check else 0)
+                                 scheme, 0.0, 0.0, False, 4 if check else 0, mvc=False)
     return float(sol["t"][-1]), sol
 
 

@@ -48,11 +48,11 @@ fn path_of(breaks: &Bound<'_, PyAny>, coef: &Bound<'_, PyAny>, n: usize) -> PyRe
 }
 
 /// Time-optimal parameterisation (TOPP-RA) of the cubic path; a dict of arrays (grid, x, u, t,
-/// k_lo, k_hi, mvc) and figures (rounds, worst, seconds = [dynamics, lps, check]).
+/// k_lo, k_hi, mvc: empty unless `mvc`) and figures (rounds, worst, seconds = [dynamics, lps, check]).
 #[pyfunction]
-#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6, tool_speed=None, tool_point=None, constraints=None))]
+#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6, tool_speed=None, tool_point=None, constraints=None, mvc=true))]
 #[allow(clippy::too_many_arguments)]
-fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64, tool_speed: Option<f64>, tool_point: Option<&Bound<'py, PyAny>>, constraints: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
+fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64, tool_speed: Option<f64>, tool_point: Option<&Bound<'py, PyAny>>, constraints: Option<&Bound<'py, PyAny>>, mvc: bool) -> PyResult<Bound<'py, PyDict>> {
     crate::errors::guarded("time_optimal", || {
         let path = path_of(breaks, coef, n)?;
         let grid = values(grid, "gridpoints")?;
@@ -75,7 +75,7 @@ fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<
             "collocation" => Scheme::Collocation,
             other => return Err(err(Error::Unknown { what: "scheme".into(), got: other.into(), expected: "'interpolation', 'collocation'".into() })),
         };
-        let opts = Options { scheme, sd_start, sd_end, check_points, tol, ..Options::default() };
+        let opts = Options { scheme, sd_start, sd_end, check_points, tol, mvc, ..Options::default() };
         let model = robot.map(|r| r.model()).transpose()?;
         let sol = py.detach(|| {
             let mut data = model.as_ref().map(|m| Data::new(m));

@@ -48,6 +48,7 @@ class SplinePath:
         self.n = self.coef.shape[1]
         self.waypoints = waypoints
         self._pp = None  # scipy's PPoly of the same pieces, made at the first evaluation
+        self._c2 = False  # True for the splines of spline_path (no corner to look for)
 
     @property
     def ppoly(self):
@@ -88,15 +89,26 @@ def spline_path(waypoints, s=None, bc_type="not-a-knot"):
         w = w[:, None]
     if w.ndim != 2 or w.shape[0] < 2:
         raise ShapeError(f"spline_path: waypoints must have shape (m, n) with m >= 2, got {np.shape(waypoints)}")
-    if not np.all(np.isfinite(w)):
-        k = int(np.flatnonzero(~np.isfinite(w.ravel()))[0])
-        raise NonFiniteError(f"spline_path: waypoint {k // w.shape[1] + 1}, q{k % w.shape[1] + 1} is {w.ravel()[k]} (values must be finite)")
-    sv = np.linspace(0.0, 1.0, w.shape[0]) if s is None else np.asarray(s, dtype=float)
-    if sv.shape != (w.shape[0],):
-        raise ShapeError(f"spline_path: s must have one value per waypoint ({w.shape[0]},), got {sv.shape}")
-    if not np.all(np.isfinite(sv)) or np.any(np.diff(sv) <= 0):
-        raise RangeError(f"spline_path: s must be finite and increasing, got {sv.tolist()}")
-    return _spline(sv, w, bc_type, waypoints=w)
+    m = w.shape[0]
+    if s is None:
+        # np.linspace(0, 1, m) to the last bit, without its overhead
+        sv = np.arange(m) * (1.0 / (m - 1))
+        sv[-1] = 1.0
+    else:
+        sv = np.asarray(s, dtype=float)
+    if sv.shape != (m,):
+        raise ShapeError(f"spline_path: s must have one value per waypoint ({m},), got {sv.shape}")
+    try:
+        return _spline(sv, w, bc_type, waypoints=w)
+    except (RangeError, NonFiniteError):
+        # the Rust spline checks values too; name the bad one as a person would
+        if not np.all(np.isfinite(w)):
+            k = int(np.flatnonzero(~np.isfinite(w.ravel()))[0])
+            raise NonFiniteError(f"spline_path: waypoint {k // w.shape[1] + 1}, q{k % w.shape[1] + 1} is "
+                                 f"{w.ravel()[k]} (values must be finite)") from None
+        if not np.all(np.isfinite(sv)) or np.any(np.diff(sv) <= 0):
+            raise RangeError(f"spline_path: s must be finite and increasing, got {sv.tolist()}") from None
+        raise
 
 
 #: the named end conditions: (order, value) or None for not-a-knot
@@ -139,7 +151,9 @@ def _spline(sv, w, bc_type, waypoints=None):
             raise ShapeError(f"spline_path: bc_type must be a name or a pair (start, end), got {bc_type!r}") from None
         ends, periodic = (_end(start, n), _end(end, n)), False
     breaks, coef = _core._cubic_spline(sv, np.ascontiguousarray(w), n, ends[0], ends[1], periodic)
-    return SplinePath(breaks, coef, waypoints=waypoints)
+    p = SplinePath(breaks, coef, waypoints=waypoints)
+    p._c2 = True  # finite and C2 by construction: as_path checks only its length
+    return p
 
 
 def _ascending(c):
@@ -188,6 +202,9 @@ def as_path(path, blend=None):
 
     if isinstance(path, SplinePath):
         p = path
+        if p._c2 and blend is None:
+            _check_length(p)
+            return p
     elif isinstance(path, PPoly):
         p = SplinePath(path.x, _ascending(path.c))
     elif isinstance(path, BSpline):
@@ -302,6 +319,10 @@ def _check(p):
             raise CornerError(f"path: a corner at waypoint {k + 2} (s = {p.breaks[k + 1]:.6g}): {what} "
                               f"(a time-optimal path must be C1; pass a spline through the waypoints, or "
                               f"blend=max_deviation to blend the corners of a piecewise-linear path)")
-    # zero length: every joint constant (q' = 0 everywhere)
-    if np.abs(c[:, :, 1:]).max() == 0.0:
+    _check_length(p)
+
+
+def _check_length(p):
+    """zero length: every joint constant (q' = 0 everywhere)"""
+    if not p.coef[:, :, 1:].any():
         raise RangeError("path: it has zero length (every joint stays where it is); there is nothing to time")

@@ -180,11 +180,12 @@ def _grid(path, gridpoints):
 _INFEASIBLE = re.compile(r"infeasible at s = ([-\d.e+]+): joint q(\d+) needs ([-\d.e+]+) .*\[([-\d.e+inf]+), ([-\d.e+inf]+)\]")
 
 
-def _solve(path, robot, lims, grid, scheme, sd_start, sd_end, friction, extra):
+def _solve(path, robot, lims, grid, scheme, sd_start, sd_end, friction, extra, mvc=False):
+    """the Rust parameterisation (its maximum velocity curve only with ``mvc``: plot_phase asks)"""
     try:
         return _core._time_optimal(path.breaks, path.coef, path.n, grid, lims[0], lims[1], lims[2], robot, scheme,
                                    float(sd_start), float(sd_end), friction, tool_speed=extra["tool_speed"],
-                                   tool_point=extra["tool"], constraints=extra["rows"])
+                                   tool_point=extra["tool"], constraints=extra["rows"], mvc=mvc)
     except RangeError as e:
         msg = str(e)
         if "infeasible at s" not in msg and "cannot be followed" not in msg:
@@ -220,11 +221,23 @@ class TimeOptimalTrajectory(Trajectory):
         super().__init__([_Stub(float(sol["t"][-1]))] * path.n, float(sol["t"][-1]), t, name="time_optimal", jerk=False)
         self.info = {"gridpoints": len(sol["grid"]), "rounds": sol["rounds"], "worst_excess": sol["worst"],
                      "seconds": dict(zip(("dynamics", "lps", "check"), sol["seconds"]))}
+        #: reruns the parameterisation with its maximum velocity curve (for plot_phase)
+        self._resolve = None
 
     @property
     def s(self):
         """the grid s_0..s_N"""
         return self.solution["grid"]
+
+    @property
+    def mvc(self):
+        """the maximum velocity curve on the grid ``s``: the largest s_dot^2 [1/s^2] the limits at each
+        s allow on their own (1e10 where none bounds it); computed when first asked for (one more
+        LP per gridpoint, left out of the parameterisation itself)"""
+        sol = self.solution
+        if not len(sol["mvc"]) and self._resolve is not None:
+            sol["mvc"] = self._resolve()["mvc"]
+        return sol["mvc"]
 
     @property
     def sd(self):
@@ -271,7 +284,7 @@ class TimeOptimalTrajectory(Trajectory):
 
     def resample(self, t):
         new = TimeOptimalTrajectory(self.path, self.solution, self.robot, self.limits, t, self.friction, self.extra)
-        new.info = dict(self.info)
+        new.info, new._resolve = dict(self.info), self._resolve
         return new
 
     def tool_speed(self, t=None):
@@ -324,7 +337,7 @@ class TimeOptimalTrajectory(Trajectory):
         fig = None
         if ax is None:
             fig, ax = plt.subplots(figsize=(8, 4.2), layout="constrained")
-        mvc = np.where(sol["mvc"] >= 1e9, np.nan, sol["mvc"])
+        mvc = np.where(self.mvc >= 1e9, np.nan, self.mvc)
         ax.fill_between(s, sol["k_lo"], sol["k_hi"], color="C0", alpha=0.18, label="controllable set $K_i$")
         ax.plot(s, mvc, "k--", lw=1.0, label="maximum velocity curve")
         ax.plot(s, sol["x"], "C3", lw=1.8, label=r"time-optimal $\dot s^2$")
@@ -424,6 +437,7 @@ def time_optimal(path, robot=None, vlim=None, alim=None, tau_limits=None, gridpo
     extra = {"tool_speed": tool_speed, "tool": _tool_point(tool), "rows": _constraint_rows(constraints, grid)}
     sol = _solve(p, robot, lims, grid, scheme, sd_start, sd_end, friction, extra)
     tr = TimeOptimalTrajectory(p, sol, robot, lims, None, friction, extra)
+    tr._resolve = lambda: _solve(p, robot, lims, grid, scheme, sd_start, sd_end, friction, extra, mvc=True)
     if dt is not None:
         tr = tr.resample(_checks.sample_times(tr.duration, 1.0 / float(_checks.positive("dt", dt)[0])))
     return tr

@@ -109,11 +109,13 @@ pub struct Options {
     pub max_rounds: usize,
     /// the allowed relative excess of a limit in the dense check
     pub tol: f64,
+    /// compute the maximum velocity curve (`Solution::mvc`; one more LP per gridpoint)
+    pub mvc: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scheme: Scheme::Interpolation, sd_start: 0.0, sd_end: 0.0, check_points: 6, max_rounds: 12, tol: 1e-6 }
+        Options { scheme: Scheme::Interpolation, sd_start: 0.0, sd_end: 0.0, check_points: 6, max_rounds: 12, tol: 1e-6, mvc: true }
     }
 }
 
@@ -132,7 +134,8 @@ pub struct Solution {
     pub k_lo: Vec<f64>,
     /// upper ends of the controllable sets
     pub k_hi: Vec<f64>,
-    /// the maximum velocity curve: the largest x the limits at s_i allow on their own
+    /// the maximum velocity curve: the largest x the limits at s_i allow on their own (empty
+    /// unless `Options::mvc`)
     pub mvc: Vec<f64>,
     /// tightening rounds used by the dense check
     pub rounds: usize,
@@ -294,14 +297,11 @@ fn x_vel(lim: &Limits, c: &Coeffs, i: usize, delta: f64) -> f64 {
 const X_BIG: f64 = 1e10;
 const U_BIG: f64 = 1e10;
 
-/// push the normalised row a u + b x + c <= 0
+/// push the slab lo <= a u + b x <= hi (a zero one only when it cannot hold)
 #[inline]
-fn push_row(rows: &mut Vec<[f64; 3]>, a: f64, b: f64, c: f64) {
-    let nn = (a * a + b * b).sqrt();
-    if nn > 0.0 {
-        rows.push([a / nn, b / nn, c / nn]);
-    } else if c > 0.0 {
-        rows.push([0.0, 0.0, 1.0]); // infeasible whatever u and x
+fn push_slab(rows: &mut Vec<lp2d::Slab>, a: f64, b: f64, lo: f64, hi: f64) {
+    if a != 0.0 || b != 0.0 || !(lo <= 0.0 && 0.0 <= hi) {
+        rows.push(lp2d::slab(a, b, lo, hi));
     }
 }
 
@@ -322,9 +322,12 @@ fn scale_of(lo: f64, hi: f64) -> f64 {
 /// collocation rows; shift = Delta: the rows of s_{i+1} seen from stage i); viscous friction
 /// through the tangent of sqrt(x) at `x0` (None: left out)
 #[allow(clippy::too_many_arguments)]
-fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, x0: Option<f64>) {
+fn push_point_rows(rows: &mut Vec<lp2d::Slab>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, x0: Option<f64>) {
     let n = c.n;
     let tight = |lo: f64, hi: f64| {
+        if delta == 0.0 {
+            return (lo, hi);
+        }
         let w = delta * scale_of(lo, hi);
         (lo + w, hi - w)
     };
@@ -332,11 +335,8 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
         for k in i * us.m..(i + 1) * us.m {
             let (a, b, cc) = (us.a[k], us.b[k], us.c[k]);
             let (lo, hi) = tight(us.lo[k], us.hi[k]);
-            if hi.is_finite() {
-                push_row(rows, a + 2.0 * shift * b, b, cc - hi);
-            }
-            if lo.is_finite() {
-                push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
+            if lo.is_finite() || hi.is_finite() {
+                push_slab(rows, a + 2.0 * shift * b, b, lo - cc, hi - cc);
             }
         }
     }
@@ -344,8 +344,7 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
         for j in 0..n {
             let (a, b) = (c.dq[i * n + j], c.ddq[i * n + j]);
             let (lo, hi) = tight(acc.lo[j], acc.hi[j]);
-            push_row(rows, a + 2.0 * shift * b, b, -hi);
-            push_row(rows, -a - 2.0 * shift * b, -b, lo);
+            push_slab(rows, a + 2.0 * shift * b, b, lo, hi);
         }
     }
     if let Some(tau) = &lim.tau {
@@ -359,15 +358,14 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
                 cc += kv * r0 / 2.0;
             }
             let (lo, hi) = tight(tau.lo[j], tau.hi[j]);
-            push_row(rows, a + 2.0 * shift * b, b, cc - hi);
-            push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
+            push_slab(rows, a + 2.0 * shift * b, b, lo - cc, hi - cc);
         }
     }
 }
 
 /// work buffers of one parameterisation (sized once, before the per-gridpoint loops)
 struct Stage {
-    rows: Vec<[f64; 3]>,
+    rows: Vec<lp2d::Slab>,
     order: Vec<usize>,
     warm: [[usize; 2]; 2],
 }
@@ -418,8 +416,7 @@ impl Problem<'_> {
         if self.scheme == Scheme::Interpolation {
             push_point_rows(&mut st.rows, self.lim, self.c, i + 1, h, self.delta[i + 1], self.x0.map(|x| x[i + 1]));
         }
-        push_row(&mut st.rows, 2.0 * h, 1.0, -k_hi);
-        push_row(&mut st.rows, -2.0 * h, -1.0, k_lo);
+        push_slab(&mut st.rows, 2.0 * h, 1.0, k_lo, k_hi);
     }
 }
 
@@ -468,14 +465,24 @@ fn backward(p: &Problem, st: &mut Stage, x_end: f64, k_lo: &mut [f64], k_hi: &mu
     for i in (0..nn).rev() {
         p.stage_rows(st, i, k_lo[i + 1], k_hi[i + 1]);
         let (lo, hi) = ([-U_BIG, 0.0], [U_BIG, p.xv[i]]);
-        st.set_order(0);
-        let top = lp2d::solve([0.0, 1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
-        st.warm[0] = top.active;
-        st.set_order(1);
-        let bottom = lp2d::solve([0.0, -1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
-        st.warm[1] = bottom.active;
-        k_hi[i] = top.y[1].max(0.0);
-        k_lo[i] = bottom.y[1].clamp(0.0, k_hi[i]);
+        // an end of the box that some u makes feasible is the optimum (one 1-D pass instead of
+        // the 2-D LP): the top x = xv where the velocity limits bind, the bottom x = 0 nearly always
+        k_hi[i] = if lp2d::solve_u(1.0, hi[1], &st.rows, -U_BIG, U_BIG).is_some() {
+            hi[1]
+        } else {
+            st.set_order(0);
+            let top = lp2d::solve([0.0, 1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
+            st.warm[0] = top.active;
+            top.y[1].max(0.0)
+        };
+        k_lo[i] = if lp2d::solve_u(1.0, 0.0, &st.rows, -U_BIG, U_BIG).is_some() {
+            0.0
+        } else {
+            st.set_order(1);
+            let bottom = lp2d::solve([0.0, -1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
+            st.warm[1] = bottom.active;
+            bottom.y[1].clamp(0.0, k_hi[i])
+        };
     }
     Ok(())
 }
@@ -729,7 +736,7 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     let mut delta = vec![0.0; np];
     let mut xv = vec![0.0; np];
     let mut x0: Option<Vec<f64>> = None;
-    let per_point = 4 * n + 2 + lim.user.as_ref().map_or(0, |u| 2 * u.m);
+    let per_point = 2 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m);
     let mut st = Stage::with_capacity(2 * per_point + 2);
     let mut buf: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
     let mut vals = vec![0.0; (opts.check_points.max(1) + 2) * check_width(n, lim)];
@@ -779,7 +786,11 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     }
     let t_c = Instant::now();
     let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, x0: x0.as_deref(), scheme: opts.scheme };
-    max_velocity_curve(&p, &mut st, &mut sol.mvc);
+    if opts.mvc {
+        max_velocity_curve(&p, &mut st, &mut sol.mvc);
+    } else {
+        sol.mvc.clear();
+    }
     times(grid, &sol.x, &mut sol.t)?;
     sol.seconds = [t_dyn, t_lp, t_check + t_c.elapsed().as_secs_f64()];
     Ok(sol)
