@@ -17,10 +17,15 @@ const PARALLEL: f64 = 1e-14;
 /// and the parallel test scale with w), so building one costs no division
 pub type Slab = [f64; 5];
 
-/// the slab lo <= a u + b x <= hi
+/// the slab lo <= a u + b x <= hi, stored with a >= 0 (the sign flipped when a < 0: the
+/// 1-D passes at fixed x then take one branch)
 #[inline(always)]
 pub fn slab(a: f64, b: f64, lo: f64, hi: f64) -> Slab {
-    [a, b, lo, hi, a.abs() + b.abs()]
+    if a < 0.0 {
+        [-a, -b, -hi, -lo, b.abs() - a]
+    } else {
+        [a, b, lo, hi, a + b.abs()]
+    }
 }
 
 /// the optimum of a 2-variable LP and the slabs that hold it (indices, or usize::MAX for the box)
@@ -99,8 +104,10 @@ pub fn solve(v: [f64; 2], slabs: &[Slab], order: &[usize], low: [f64; 2], high: 
         }
     }
     let high = [high[0].max(low[0]), high[1].max(low[1])];
-    // start at the best box corner
-    let mut y = [if v[0] > 0.0 { high[0] } else { low[0] }, if v[1] > 0.0 { high[1] } else { low[1] }];
+    // start at the best box corner; along a free axis (v_i = 0) at 0 when inside the box (any
+    // point of that edge is optimal; 0 = no path acceleration violates fewer slabs)
+    let start = |i: usize| if v[i] > 0.0 { high[i] } else if v[i] < 0.0 { low[i] } else { 0.0f64.clamp(low[i], high[i]) };
+    let mut y = [start(0), start(1)];
     let mut active = [usize::MAX; 2];
     for (pos, &i) in order.iter().enumerate() {
         let s = &slabs[i];

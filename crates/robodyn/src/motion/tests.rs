@@ -126,3 +126,58 @@ fn viscous_friction_is_exact() {
     assert!(sol.duration() > want && sol.duration() < want * (1.0 + 1e-3), "{}", sol.duration());
     assert!(sol.worst <= 1e-6, "{}", sol.worst);
 }
+
+/// q, q', q'' of joint j of a path at s
+fn at(p: &CubicPath, s: f64, j: usize) -> [f64; 3] {
+    let (mut q, mut dq, mut ddq) = (vec![0.0; p.n], vec![0.0; p.n], vec![0.0; p.n]);
+    p.eval(s, &mut q, &mut dq, &mut ddq);
+    [q[j], dq[j], ddq[j]]
+}
+
+#[test]
+fn spline_end_conditions_and_continuity() {
+    use super::spline::{cubic_spline, Boundary, EndCondition::*};
+    let x = [0.0, 0.4, 1.0, 1.7, 2.0, 3.1];
+    let mut y: Vec<f64> = x.iter().flat_map(|&s: &f64| [s.sin(), (2.0 * s).cos()]).collect();
+    let cases = [
+        Boundary::Ends(NotAKnot, NotAKnot),
+        Boundary::Ends(FirstDerivative(vec![0.0, 0.0]), FirstDerivative(vec![0.0, 0.0])),
+        Boundary::Ends(SecondDerivative(vec![0.0, 0.0]), SecondDerivative(vec![1.0, -2.0])),
+        Boundary::Ends(FirstDerivative(vec![0.5, -1.0]), NotAKnot),
+        Boundary::Periodic,
+    ];
+    for bc in &cases {
+        if *bc == Boundary::Periodic {
+            y[10] = y[0];
+            y[11] = y[1];
+        }
+        let p = cubic_spline(&x, &y, 2, bc).unwrap();
+        for j in 0..2 {
+            // through the waypoints, C2 at every interior knot
+            for (k, &s) in x.iter().enumerate() {
+                assert!((at(&p, s, j)[0] - y[k * 2 + j]).abs() < 1e-14);
+            }
+            for k in 1..x.len() - 1 {
+                let (l, r) = (at(&p, x[k] - 1e-9, j), at(&p, x[k], j));
+                assert!((l[1] - r[1]).abs() < 1e-7 && (l[2] - r[2]).abs() < 1e-6, "{bc:?} knot {k}");
+            }
+            let (a, b) = (at(&p, 0.0, j), at(&p, 3.1, j));
+            match bc {
+                Boundary::Ends(FirstDerivative(v), _) => assert!((a[1] - v[j]).abs() < 1e-13),
+                Boundary::Ends(SecondDerivative(v), SecondDerivative(w)) => assert!((a[2] - v[j]).abs() < 1e-12 && (b[2] - w[j]).abs() < 1e-12),
+                Boundary::Periodic => assert!((a[1] - b[1]).abs() < 1e-12 && (a[2] - b[2]).abs() < 1e-11),
+                _ => {}
+            }
+        }
+    }
+    // not-a-knot through four points of a cubic is that cubic
+    let c = |s: f64| 1.0 - s + 0.5 * s * s + 0.25 * s * s * s;
+    let xs = [0.0, 0.5, 1.5, 2.0];
+    let p = cubic_spline(&xs, &xs.map(c), 1, &Boundary::Ends(NotAKnot, NotAKnot)).unwrap();
+    assert!((at(&p, 1.2, 0)[0] - c(1.2)).abs() < 1e-14);
+    // bad input: decreasing s, NaN, a periodic spline with different ends, wrong sizes
+    assert!(cubic_spline(&[0.0, 1.0, 0.5], &[0.0, 1.0, 2.0], 1, &Boundary::Ends(NotAKnot, NotAKnot)).is_err());
+    assert!(cubic_spline(&[0.0, 1.0], &[0.0, f64::NAN], 1, &Boundary::Ends(NotAKnot, NotAKnot)).is_err());
+    assert!(cubic_spline(&[0.0, 1.0, 2.0], &[0.0, 1.0, 2.0], 1, &Boundary::Periodic).is_err());
+    assert!(cubic_spline(&[0.0, 1.0], &[0.0, 1.0], 1, &Boundary::Ends(FirstDerivative(vec![0.0, 0.0]), NotAKnot)).is_err());
+}

@@ -167,6 +167,8 @@ pub struct Robot<'a> {
 /// viscous slope k = Fv q' (each (N+1, n)), the tool's speed per unit path speed (N+1,)
 struct Coeffs {
     n: usize,
+    /// 1 / lo, 1 / hi of each joint's velocity limit (2 n; empty without one)
+    inv_vel: Vec<f64>,
     q: Vec<f64>,
     dq: Vec<f64>,
     ddq: Vec<f64>,
@@ -283,12 +285,19 @@ fn x_vel(lim: &Limits, c: &Coeffs, i: usize, delta: f64) -> f64 {
             x = x.min(bound * bound);
         }
     }
-    let Some(v) = &lim.vel else { return x };
+    if lim.vel.is_none() {
+        return x;
+    }
+    // x <= min_j (v_j / q'_j)^2 = 1 / max_j (q'_j / v_j)^2: one division for all joints
+    let mut worst = 0.0f64;
     for j in 0..c.n {
         let d = c.dq[i * c.n + j];
-        let bound = if d > 0.0 { v.hi[j] / d } else if d < 0.0 { v.lo[j] / d } else { continue };
-        let bound = bound * (1.0 - delta);
-        x = x.min(bound * bound);
+        let r = if d > 0.0 { d * c.inv_vel[2 * j + 1] } else { d * c.inv_vel[2 * j] };
+        worst = worst.max(r * r);
+    }
+    if worst > 0.0 {
+        let scale = 1.0 - delta;
+        x = x.min(scale * scale / worst);
     }
     x
 }
@@ -728,7 +737,8 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     let t_start = Instant::now();
     // every buffer, sized once
     let z = || vec![0.0; np * n];
-    let mut c = Coeffs { n, q: z(), dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
+    let inv_vel = lim.vel.as_ref().map_or(Vec::new(), |v| (0..2 * n).map(|k| 1.0 / if k % 2 == 0 { v.lo[k / 2] } else { v.hi[k / 2] }).collect());
+    let mut c = Coeffs { n, inv_vel, q: z(), dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
     fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c);
     let viscous = lim.tau.is_some() && c.kv.iter().any(|&k| k != 0.0);
     let t_dyn = t_start.elapsed().as_secs_f64();
