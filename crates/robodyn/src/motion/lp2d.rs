@@ -145,6 +145,13 @@ pub fn solve(v: [f64; 2], slabs: &[Slab], order: &[usize], low: [f64; 2], high: 
     Some(LpSol { y, active })
 }
 
+/// whether (u, x) = (0, 0) satisfies every slab (lo <= 0 <= hi within the slack): no
+/// products, no branches
+#[inline]
+pub fn holds_at_rest(slabs: &[Slab]) -> bool {
+    slabs.iter().fold(true, |ok, s| ok & (s[2] <= TOL * s[4]) & (s[3] >= -TOL * s[4]))
+}
+
 /// maximise (dir = 1) or minimise (dir = -1) u at fixed x subject to the slabs and lo <= u <= hi
 pub fn solve_u(dir: f64, x: f64, slabs: &[Slab], lo: f64, hi: f64) -> Option<f64> {
     lp1d(dir, slabs.iter().enumerate().map(|(k, s)| (k, s[0], s[1] * x, s[2], s[3], s[4])), lo, hi).map(|(t, _)| t)

@@ -475,8 +475,9 @@ fn backward(p: &Problem, st: &mut Stage, x_end: f64, k_lo: &mut [f64], k_hi: &mu
         p.stage_rows(st, i, k_lo[i + 1], k_hi[i + 1]);
         let (lo, hi) = ([-U_BIG, 0.0], [U_BIG, p.xv[i]]);
         // an end of the box that some u makes feasible is the optimum (one 1-D pass instead of
-        // the 2-D LP): the top x = xv where the velocity limits bind, the bottom x = 0 nearly always
-        k_hi[i] = if lp2d::solve_u(1.0, hi[1], &st.rows, -U_BIG, U_BIG).is_some() {
+        // the 2-D LP): the top x = xv where the velocity limits bind, the bottom x = 0 nearly
+        // always (mostly with u = 0 too: no pass at all)
+        k_hi[i] = if hi[1] < X_BIG && lp2d::solve_u(1.0, hi[1], &st.rows, -U_BIG, U_BIG).is_some() {
             hi[1]
         } else {
             st.set_order(0);
@@ -484,7 +485,7 @@ fn backward(p: &Problem, st: &mut Stage, x_end: f64, k_lo: &mut [f64], k_hi: &mu
             st.warm[0] = top.active;
             top.y[1].max(0.0)
         };
-        k_lo[i] = if lp2d::solve_u(1.0, 0.0, &st.rows, -U_BIG, U_BIG).is_some() {
+        k_lo[i] = if lp2d::holds_at_rest(&st.rows) || lp2d::solve_u(1.0, 0.0, &st.rows, -U_BIG, U_BIG).is_some() {
             0.0
         } else {
             st.set_order(1);
