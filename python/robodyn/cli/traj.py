@@ -34,12 +34,6 @@ examples:
   # a 6-joint URDF robot, ending the chain at a chosen link
   robodyn traj arm.urdf --tip tool0 --ptp qz 0.5 0.5 -0.5 0 0 0 --duration 3
 
-  # the fastest motion along waypoints (one configuration per line of w.csv): straight lines
-  # with corners blended within 0.05 rad, the tool at most 0.25 m/s, torques within 80 % of
-  # the model's limits; also writes the phase plane fast_phase.png
-  robodyn traj panda.urdf --waypoints w.csv --time-optimal --amax 5 --tau-scale 0.8 \\
-      --tool-speed 0.25 --blend 0.05 --plot fast.png
-
 profiles: quintic (default), trapezoid (LSPB), cycloidal, quartic, cubic, harmonic, double-s.
 timing: --duration, or the limits: --vmax/--amax/--jmax are per joint (rad/s, rad/s^2, rad/s^3;
 m/s... for prismatic joints) for --ptp, and linear (m/s, m/s^2) for --line, with --wmax/--dwmax

@@ -181,3 +181,58 @@ fn spline_end_conditions_and_continuity() {
     assert!(cubic_spline(&[0.0, 1.0, 2.0], &[0.0, 1.0, 2.0], 1, &Boundary::Periodic).is_err());
     assert!(cubic_spline(&[0.0, 1.0], &[0.0, 1.0], 1, &Boundary::Ends(FirstDerivative(vec![0.0, 0.0]), NotAKnot)).is_err());
 }
+
+/// the torque coefficients of the batched chain kernel and of one RNEA per gridpoint (the other
+/// robots' path) equal toppra's definition a = RNEA(q, 0, q') - g, b = RNEA(q, q', q'') - g,
+/// c = g = RNEA(q, 0, 0), armature included, on a 3-link arm at 9 gridpoints (two padded lanes)
+#[test]
+fn torque_coefficients_batched_and_one_by_one() {
+    use crate::dynamics::rnea::inverse_dynamics;
+    let links: Vec<DhLink> = (0..3)
+        .map(|k| {
+            let mut l = DhLink::revolute(0.3 + 0.1 * k as f64, [1.5707963267948966, 0.0, -1.5707963267948966][k], 0.05 * k as f64, 0.0);
+            l.mass = 1.5 - 0.3 * k as f64;
+            l.com = Vec3::new(-0.1, 0.02 * k as f64, 0.03);
+            l.inertia = crate::math::Mat3::from_diagonal(&Vec3::new(0.02, 0.03, 0.01 + 0.01 * k as f64));
+            l.motor_inertia = 0.01;
+            l.gear_ratio = 5.0;
+            l
+        })
+        .collect();
+    let model = model_from_dh("3R", &links, Convention::Standard, Se3::identity(), Se3::identity()).unwrap();
+    assert!(model.derived.rz.is_some());
+    let mut single = model.clone();
+    single.derived.rz = None;
+    let (n, m) = (3, 9);
+    let f = |k: usize, s: f64| (s * (k as f64 + 1.3)).sin();
+    let q: Vec<f64> = (0..m * n).map(|r| f(r, 0.7 + 0.1 * (r / n) as f64)).collect();
+    let dq: Vec<f64> = (0..m * n).map(|r| f(r + 5, 0.3 + 0.2 * (r / n) as f64)).collect();
+    let ddq: Vec<f64> = (0..m * n).map(|r| f(r + 11, 0.9 - 0.1 * (r / n) as f64)).collect();
+    let opts = DynOptions { friction: false, ..DynOptions::new(&model) };
+    assert!(opts.armature);
+    let mut want = [vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]];
+    let mut data = Data::new(&model);
+    let (zero, mut t0, mut t1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for i in 0..m {
+        let r = i * n..(i + 1) * n;
+        let g = &mut want[2][r.clone()];
+        let rest = DynOptions { armature: false, ..opts };
+        inverse_dynamics(&model, &mut data, &q[r.clone()], &zero, &zero, &rest, None, g);
+        inverse_dynamics(&model, &mut data, &q[r.clone()], &zero, &dq[r.clone()], &opts, None, &mut t0);
+        inverse_dynamics(&model, &mut data, &q[r.clone()], &dq[r.clone()], &ddq[r.clone()], &opts, None, &mut t1);
+        for j in 0..n {
+            want[0][i * n + j] = t0[j] - want[2][i * n + j];
+            want[1][i * n + j] = t1[j] - want[2][i * n + j];
+        }
+    }
+    for md in [&model, &single] {
+        let mut d = Data::new(md);
+        let mut rb = Robot { model: md, data: &mut d, opts };
+        let (mut ta, mut tb, mut tc) = (vec![0.0; m * n], vec![0.0; m * n], vec![0.0; m * n]);
+        super::toppra::torque_coeffs(&mut rb, &q, &dq, &ddq, &mut ta, &mut tb, &mut tc);
+        for (got, w) in [&ta, &tb, &tc].into_iter().zip(&want) {
+            let err = got.iter().zip(w).fold(0.0f64, |e, (a, b)| e.max((a - b).abs()));
+            assert!(err < 1e-12, "{err} (batched: {})", md.derived.rz.is_some());
+        }
+    }
+}

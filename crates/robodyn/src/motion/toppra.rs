@@ -225,7 +225,7 @@ fn check_bounds(what: &str, b: &Bounds, n: usize, straddle_zero: bool) -> Result
 /// batched kernel (`kernels::rnea_rows`, 4 gridpoints per AVX2 register), other robots one
 /// gridpoint at a time.
 #[allow(clippy::too_many_arguments)]
-fn torque_coeffs(rb: &mut Robot, q: &[f64], dq: &[f64], ddq: &[f64], ta: &mut [f64], tb: &mut [f64], tc: &mut [f64]) {
+pub(super) fn torque_coeffs(rb: &mut Robot, q: &[f64], dq: &[f64], ddq: &[f64], ta: &mut [f64], tb: &mut [f64], tc: &mut [f64]) {
     let model = rb.model;
     let n = model.nv();
     let weight = DynOptions { friction: false, armature: false, ..rb.opts };
