@@ -10,7 +10,7 @@ use robodyn::dynamics::options::DynOptions;
 use robodyn::motion::path::CubicPath;
 use robodyn::motion::spline::{cubic_spline, Boundary, EndCondition};
 use robodyn::motion::toppra::{self, Bounds, Limits, Options, Robot, Scheme, Solution, ToolSpeed, UserRows};
-use robodyn::{Data, Error};
+use robodyn::Error;
 
 /// the values of an array argument, flattened
 fn values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
@@ -76,15 +76,16 @@ fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<
             other => return Err(err(Error::Unknown { what: "scheme".into(), got: other.into(), expected: "'interpolation', 'collocation'".into() })),
         };
         let opts = Options { scheme, sd_start, sd_end, check_points, tol, mvc, ..Options::default() };
-        let model = robot.map(|r| r.model()).transpose()?;
+        // the robot's pooled Data (no allocation per call)
+        let mut lease = robot.map(|r| r.lease()).transpose()?;
         let sol = py.detach(|| {
-            let mut data = model.as_ref().map(|m| Data::new(m));
-            let mut rb = match (&model, data.as_mut()) {
-                (Some(m), Some(d)) => Some(Robot { model: m, data: d, opts: DynOptions { friction, ..DynOptions::new(m) } }),
-                _ => None,
-            };
+            let mut rb = lease.as_mut().map(|l| {
+                let (m, d) = l.split();
+                Robot { model: m, data: d, opts: DynOptions { friction, ..DynOptions::new(m) } }
+            });
             toppra::time_optimal(&path, rb.as_mut(), &lim, &grid, &opts)
         });
+        drop(lease);
         let sol = sol.map_err(err)?;
         let d = PyDict::new(py);
         for (k, v) in [("grid", &sol.grid), ("x", &sol.x), ("u", &sol.u), ("t", &sol.t), ("k_lo", &sol.k_lo), ("k_hi", &sol.k_hi), ("mvc", &sol.mvc)] {
