@@ -8,8 +8,9 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use robodyn::dynamics::options::DynOptions;
 use robodyn::motion::path::CubicPath;
+use robodyn::motion::spline::{cubic_spline, Boundary, EndCondition};
 use robodyn::motion::toppra::{self, Bounds, Limits, Options, Robot, Scheme, Solution, ToolSpeed, UserRows};
-use robodyn::{Data, Error};
+use robodyn::Error;
 
 /// the values of an array argument, flattened
 fn values(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
@@ -47,11 +48,11 @@ fn path_of(breaks: &Bound<'_, PyAny>, coef: &Bound<'_, PyAny>, n: usize) -> PyRe
 }
 
 /// Time-optimal parameterisation (TOPP-RA) of the cubic path; a dict of arrays (grid, x, u, t,
-/// k_lo, k_hi, mvc) and figures (rounds, worst, seconds = [dynamics, lps, check]).
+/// k_lo, k_hi, mvc: empty unless `mvc`) and figures (rounds, worst, seconds = [dynamics, lps, check]).
 #[pyfunction]
-#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6, tool_speed=None, tool_point=None, constraints=None))]
+#[pyo3(signature = (breaks, coef, n, grid, vlim=None, alim=None, tau_limits=None, robot=None, scheme="interpolation", sd_start=0.0, sd_end=0.0, friction=true, check_points=6, tol=1e-6, tool_speed=None, tool_point=None, constraints=None, mvc=true))]
 #[allow(clippy::too_many_arguments)]
-fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64, tool_speed: Option<f64>, tool_point: Option<&Bound<'py, PyAny>>, constraints: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyDict>> {
+fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<'py, PyAny>, n: usize, grid: &Bound<'py, PyAny>, vlim: Option<&Bound<'py, PyAny>>, alim: Option<&Bound<'py, PyAny>>, tau_limits: Option<&Bound<'py, PyAny>>, robot: Option<PyRef<'py, PyModel>>, scheme: &str, sd_start: f64, sd_end: f64, friction: bool, check_points: usize, tol: f64, tool_speed: Option<f64>, tool_point: Option<&Bound<'py, PyAny>>, constraints: Option<&Bound<'py, PyAny>>, mvc: bool) -> PyResult<Bound<'py, PyDict>> {
     crate::errors::guarded("time_optimal", || {
         let path = path_of(breaks, coef, n)?;
         let grid = values(grid, "gridpoints")?;
@@ -74,16 +75,17 @@ fn _time_optimal<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: &Bound<
             "collocation" => Scheme::Collocation,
             other => return Err(err(Error::Unknown { what: "scheme".into(), got: other.into(), expected: "'interpolation', 'collocation'".into() })),
         };
-        let opts = Options { scheme, sd_start, sd_end, check_points, tol, ..Options::default() };
-        let model = robot.map(|r| r.model()).transpose()?;
+        let opts = Options { scheme, sd_start, sd_end, check_points, tol, mvc, ..Options::default() };
+        // the robot's pooled Data (no allocation per call)
+        let mut lease = robot.map(|r| r.lease()).transpose()?;
         let sol = py.detach(|| {
-            let mut data = model.as_ref().map(|m| Data::new(m));
-            let mut rb = match (&model, data.as_mut()) {
-                (Some(m), Some(d)) => Some(Robot { model: m, data: d, opts: DynOptions { friction, ..DynOptions::new(m) } }),
-                _ => None,
-            };
+            let mut rb = lease.as_mut().map(|l| {
+                let (m, d) = l.split();
+                Robot { model: m, data: d, opts: DynOptions { friction, ..DynOptions::new(m) } }
+            });
             toppra::time_optimal(&path, rb.as_mut(), &lim, &grid, &opts)
         });
+        drop(lease);
         let sol = sol.map_err(err)?;
         let d = PyDict::new(py);
         for (k, v) in [("grid", &sol.grid), ("x", &sol.x), ("u", &sol.u), ("t", &sol.t), ("k_lo", &sol.k_lo), ("k_hi", &sol.k_hi), ("mvc", &sol.mvc)] {
@@ -121,6 +123,31 @@ fn _time_optimal_sample<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, coef: 
     })
 }
 
+/// one end condition: None (not-a-knot) or (order 1 or 2, n values)
+fn end_condition(obj: Option<&Bound<'_, PyAny>>) -> PyResult<EndCondition> {
+    let Some(o) = obj.filter(|o| !o.is_none()) else { return Ok(EndCondition::NotAKnot) };
+    let (order, v): (usize, Bound<'_, PyAny>) = o.extract()?;
+    let v = values(&v, "spline end derivative")?;
+    match order {
+        1 => Ok(EndCondition::FirstDerivative(v)),
+        2 => Ok(EndCondition::SecondDerivative(v)),
+        other => Err(err(Error::OutOfRange { what: "spline end condition".into(), detail: format!("expected a derivative order 1 or 2, got {other}") })),
+    }
+}
+
+/// The C2 cubic spline through waypoints `y` (m, n) at `x` (m,): (breaks (m,), coef (m-1, n, 4)
+/// ascending powers); `start`/`end` None (not-a-knot) or (order, values), or `periodic`.
+#[pyfunction]
+#[pyo3(signature = (x, y, n, start=None, end=None, periodic=false))]
+fn _cubic_spline<'py>(py: Python<'py>, x: &Bound<'py, PyAny>, y: &Bound<'py, PyAny>, n: usize, start: Option<&Bound<'py, PyAny>>, end: Option<&Bound<'py, PyAny>>, periodic: bool) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyAny>)> {
+    crate::errors::guarded("spline_path", || {
+        let bc = if periodic { Boundary::Periodic } else { Boundary::Ends(end_condition(start)?, end_condition(end)?) };
+        let p = cubic_spline(&values(x, "s")?, &values(y, "waypoints")?, n, &bc).map_err(err)?;
+        let k = p.breaks.len() - 1;
+        Ok((p.breaks.into_pyarray(py), PyArray1::from_vec(py, p.coef).reshape([k, n, 4])?.into_any()))
+    })
+}
+
 /// The automatic grid: at least `min_points` points, every breakpoint of the path among them.
 #[pyfunction]
 fn _toppra_grid<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, min_points: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
@@ -132,6 +159,7 @@ fn _toppra_grid<'py>(py: Python<'py>, breaks: &Bound<'py, PyAny>, min_points: us
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_toppra_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(_cubic_spline, m)?)?;
     m.add_function(wrap_pyfunction!(_time_optimal, m)?)?;
     m.add_function(wrap_pyfunction!(_time_optimal_sample, m)?)?;
     Ok(())

@@ -109,11 +109,13 @@ pub struct Options {
     pub max_rounds: usize,
     /// the allowed relative excess of a limit in the dense check
     pub tol: f64,
+    /// compute the maximum velocity curve (`Solution::mvc`; one more LP per gridpoint)
+    pub mvc: bool,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { scheme: Scheme::Interpolation, sd_start: 0.0, sd_end: 0.0, check_points: 6, max_rounds: 12, tol: 1e-6 }
+        Options { scheme: Scheme::Interpolation, sd_start: 0.0, sd_end: 0.0, check_points: 6, max_rounds: 12, tol: 1e-6, mvc: true }
     }
 }
 
@@ -132,7 +134,8 @@ pub struct Solution {
     pub k_lo: Vec<f64>,
     /// upper ends of the controllable sets
     pub k_hi: Vec<f64>,
-    /// the maximum velocity curve: the largest x the limits at s_i allow on their own
+    /// the maximum velocity curve: the largest x the limits at s_i allow on their own (empty
+    /// unless `Options::mvc`)
     pub mvc: Vec<f64>,
     /// tightening rounds used by the dense check
     pub rounds: usize,
@@ -160,10 +163,13 @@ pub struct Robot<'a> {
     pub opts: DynOptions,
 }
 
-/// q' and q'' of every joint at every gridpoint, the torque coefficients a, b, c and the
+/// q, q' and q'' of every joint at every gridpoint, the torque coefficients a, b, c and the
 /// viscous slope k = Fv q' (each (N+1, n)), the tool's speed per unit path speed (N+1,)
 struct Coeffs {
     n: usize,
+    /// 1 / lo, 1 / hi of each joint's velocity limit (2 n; empty without one)
+    inv_vel: Vec<f64>,
+    q: Vec<f64>,
     dq: Vec<f64>,
     ddq: Vec<f64>,
     ta: Vec<f64>,
@@ -213,38 +219,58 @@ fn check_bounds(what: &str, b: &Bounds, n: usize, straddle_zero: bool) -> Result
     Ok(())
 }
 
-/// q', q'' and the torque coefficients at every gridpoint (three RNEA calls per gridpoint)
+/// the torque coefficients of every gridpoint, rows (N+1, n) of q, q', q'': c = g(q) =
+/// RNEA(q, 0, 0), a = M q' = RNEA_0(q, 0, q'), b = M q'' + C(q, q') q' = RNEA_0(q, q', q'')
+/// (RNEA_0 without gravity; armature in a and b, friction apart). A revolute-z chain runs the
+/// batched kernel (`kernels::rnea_rows`, 4 gridpoints per AVX2 register), other robots one
+/// gridpoint at a time.
 #[allow(clippy::too_many_arguments)]
-fn fill_coeffs(path: &CubicPath, grid: &[f64], lim: &Limits, mut robot: Option<&mut Robot>, c: &mut Coeffs, q: &mut [f64], zero: &[f64], t0: &mut [f64], t1: &mut [f64]) {
+pub(super) fn torque_coeffs(rb: &mut Robot, q: &[f64], dq: &[f64], ddq: &[f64], ta: &mut [f64], tb: &mut [f64], tc: &mut [f64]) {
+    let model = rb.model;
+    let n = model.nv();
+    let weight = DynOptions { friction: false, armature: false, ..rb.opts };
+    let inertial = DynOptions { friction: false, gravity: Vec3::zeros(), ..rb.opts };
+    if let Some(chain) = &model.derived.rz {
+        use crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows;
+        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, false, &weight, tc);
+        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, true, &inertial, ta);
+        inverse_dynamics_rows(model, chain, q, dq, n, ddq, n, true, true, &inertial, tb);
+        return;
+    }
+    let zero = vec![0.0; n];
+    for i in 0..q.len() / n {
+        let r = i * n..(i + 1) * n;
+        let (qi, dqi) = (&q[r.clone()], &dq[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, &zero, &zero, &weight, None, &mut tc[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, &zero, dqi, &inertial, None, &mut ta[r.clone()]);
+        inverse_dynamics(model, rb.data, qi, dqi, &ddq[r.clone()], &inertial, None, &mut tb[r]);
+    }
+}
+
+/// q, q', q'' and the torque and tool-speed coefficients at every gridpoint
+fn fill_coeffs(path: &CubicPath, grid: &[f64], lim: &Limits, robot: Option<&mut Robot>, c: &mut Coeffs) {
     let n = c.n;
     for (i, &s) in grid.iter().enumerate() {
         let r = i * n..(i + 1) * n;
-        path.eval(s, q, &mut c.dq[r.clone()], &mut c.ddq[r.clone()]);
-        let Some(rb) = robot.as_deref_mut() else { continue };
-        let data = &mut *rb.data;
-        if let Some(ts) = &lim.tool_speed {
-            c.tool[i] = tool_rate(rb.model, data, q, &c.dq[r.clone()], &ts.point);
+        path.eval(s, &mut c.q[r.clone()], &mut c.dq[r.clone()], &mut c.ddq[r]);
+    }
+    let Some(rb) = robot else { return };
+    if let Some(ts) = &lim.tool_speed {
+        for i in 0..grid.len() {
+            let r = i * n..(i + 1) * n;
+            c.tool[i] = tool_rate(rb.model, rb.data, &c.q[r.clone()], &c.dq[r], &ts.point);
         }
-        if lim.tau.is_none() {
-            continue;
-        }
-        // c = g(q); a = RNEA(q, 0, q') - g; b = RNEA(q, q', q'') - g (armature in a and b)
-        let rigid = DynOptions { friction: false, ..rb.opts };
-        inverse_dynamics(rb.model, data, q, zero, zero, &rigid, None, &mut c.tc[r.clone()]);
-        inverse_dynamics(rb.model, data, q, zero, &c.dq[r.clone()], &rigid, None, t0);
-        inverse_dynamics(rb.model, data, q, &c.dq[r.clone()], &c.ddq[r.clone()], &rigid, None, t1);
-        for j in 0..n {
-            let k = i * n + j;
-            c.ta[k] = t0[j] - c.tc[k];
-            c.tb[k] = t1[j] - c.tc[k];
-            let joint = &rb.model.joints[j];
-            if rb.opts.friction {
-                // Coulomb and offset signed by the direction of motion (s_dot >= 0), viscous apart
-                c.tc[k] += friction(joint, c.dq[k]) - joint.viscous * c.dq[k];
-                c.kv[k] = joint.viscous * c.dq[k];
-            } else {
-                c.kv[k] = 0.0;
-            }
+    }
+    if lim.tau.is_none() {
+        return;
+    }
+    torque_coeffs(rb, &c.q, &c.dq, &c.ddq, &mut c.ta, &mut c.tb, &mut c.tc);
+    for k in 0..c.tc.len() {
+        let joint = &rb.model.joints[k % n];
+        if rb.opts.friction {
+            // Coulomb and offset signed by the direction of motion (s_dot >= 0), viscous apart
+            c.tc[k] += friction(joint, c.dq[k]) - joint.viscous * c.dq[k];
+            c.kv[k] = joint.viscous * c.dq[k];
         }
     }
 }
@@ -259,12 +285,19 @@ fn x_vel(lim: &Limits, c: &Coeffs, i: usize, delta: f64) -> f64 {
             x = x.min(bound * bound);
         }
     }
-    let Some(v) = &lim.vel else { return x };
+    if lim.vel.is_none() {
+        return x;
+    }
+    // x <= min_j (v_j / q'_j)^2 = 1 / max_j (q'_j / v_j)^2: one division for all joints
+    let mut worst = 0.0f64;
     for j in 0..c.n {
         let d = c.dq[i * c.n + j];
-        let bound = if d > 0.0 { v.hi[j] / d } else if d < 0.0 { v.lo[j] / d } else { continue };
-        let bound = bound * (1.0 - delta);
-        x = x.min(bound * bound);
+        let r = if d > 0.0 { d * c.inv_vel[2 * j + 1] } else { d * c.inv_vel[2 * j] };
+        worst = worst.max(r * r);
+    }
+    if worst > 0.0 {
+        let scale = 1.0 - delta;
+        x = x.min(scale * scale / worst);
     }
     x
 }
@@ -273,14 +306,11 @@ fn x_vel(lim: &Limits, c: &Coeffs, i: usize, delta: f64) -> f64 {
 const X_BIG: f64 = 1e10;
 const U_BIG: f64 = 1e10;
 
-/// push the normalised row a u + b x + c <= 0
+/// push the slab lo <= a u + b x <= hi (a zero one only when it cannot hold)
 #[inline]
-fn push_row(rows: &mut Vec<[f64; 3]>, a: f64, b: f64, c: f64) {
-    let nn = (a * a + b * b).sqrt();
-    if nn > 0.0 {
-        rows.push([a / nn, b / nn, c / nn]);
-    } else if c > 0.0 {
-        rows.push([0.0, 0.0, 1.0]); // infeasible whatever u and x
+fn push_slab(rows: &mut Vec<lp2d::Slab>, a: f64, b: f64, lo: f64, hi: f64) {
+    if a != 0.0 || b != 0.0 || !(lo <= 0.0 && 0.0 <= hi) {
+        rows.push(lp2d::slab(a, b, lo, hi));
     }
 }
 
@@ -301,9 +331,12 @@ fn scale_of(lo: f64, hi: f64) -> f64 {
 /// collocation rows; shift = Delta: the rows of s_{i+1} seen from stage i); viscous friction
 /// through the tangent of sqrt(x) at `x0` (None: left out)
 #[allow(clippy::too_many_arguments)]
-fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, x0: Option<f64>) {
+fn push_point_rows(rows: &mut Vec<lp2d::Slab>, lim: &Limits, c: &Coeffs, i: usize, shift: f64, delta: f64, x0: Option<f64>) {
     let n = c.n;
     let tight = |lo: f64, hi: f64| {
+        if delta == 0.0 {
+            return (lo, hi);
+        }
         let w = delta * scale_of(lo, hi);
         (lo + w, hi - w)
     };
@@ -311,11 +344,8 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
         for k in i * us.m..(i + 1) * us.m {
             let (a, b, cc) = (us.a[k], us.b[k], us.c[k]);
             let (lo, hi) = tight(us.lo[k], us.hi[k]);
-            if hi.is_finite() {
-                push_row(rows, a + 2.0 * shift * b, b, cc - hi);
-            }
-            if lo.is_finite() {
-                push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
+            if lo.is_finite() || hi.is_finite() {
+                push_slab(rows, a + 2.0 * shift * b, b, lo - cc, hi - cc);
             }
         }
     }
@@ -323,8 +353,7 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
         for j in 0..n {
             let (a, b) = (c.dq[i * n + j], c.ddq[i * n + j]);
             let (lo, hi) = tight(acc.lo[j], acc.hi[j]);
-            push_row(rows, a + 2.0 * shift * b, b, -hi);
-            push_row(rows, -a - 2.0 * shift * b, -b, lo);
+            push_slab(rows, a + 2.0 * shift * b, b, lo, hi);
         }
     }
     if let Some(tau) = &lim.tau {
@@ -338,15 +367,14 @@ fn push_point_rows(rows: &mut Vec<[f64; 3]>, lim: &Limits, c: &Coeffs, i: usize,
                 cc += kv * r0 / 2.0;
             }
             let (lo, hi) = tight(tau.lo[j], tau.hi[j]);
-            push_row(rows, a + 2.0 * shift * b, b, cc - hi);
-            push_row(rows, -a - 2.0 * shift * b, -b, lo - cc);
+            push_slab(rows, a + 2.0 * shift * b, b, lo - cc, hi - cc);
         }
     }
 }
 
 /// work buffers of one parameterisation (sized once, before the per-gridpoint loops)
 struct Stage {
-    rows: Vec<[f64; 3]>,
+    rows: Vec<lp2d::Slab>,
     order: Vec<usize>,
     warm: [[usize; 2]; 2],
 }
@@ -397,8 +425,7 @@ impl Problem<'_> {
         if self.scheme == Scheme::Interpolation {
             push_point_rows(&mut st.rows, self.lim, self.c, i + 1, h, self.delta[i + 1], self.x0.map(|x| x[i + 1]));
         }
-        push_row(&mut st.rows, 2.0 * h, 1.0, -k_hi);
-        push_row(&mut st.rows, -2.0 * h, -1.0, k_lo);
+        push_slab(&mut st.rows, 2.0 * h, 1.0, k_lo, k_hi);
     }
 }
 
@@ -447,14 +474,25 @@ fn backward(p: &Problem, st: &mut Stage, x_end: f64, k_lo: &mut [f64], k_hi: &mu
     for i in (0..nn).rev() {
         p.stage_rows(st, i, k_lo[i + 1], k_hi[i + 1]);
         let (lo, hi) = ([-U_BIG, 0.0], [U_BIG, p.xv[i]]);
-        st.set_order(0);
-        let top = lp2d::solve([0.0, 1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
-        st.warm[0] = top.active;
-        st.set_order(1);
-        let bottom = lp2d::solve([0.0, -1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
-        st.warm[1] = bottom.active;
-        k_hi[i] = top.y[1].max(0.0);
-        k_lo[i] = bottom.y[1].clamp(0.0, k_hi[i]);
+        // an end of the box that some u makes feasible is the optimum (one 1-D pass instead of
+        // the 2-D LP): the top x = xv where the velocity limits bind, the bottom x = 0 nearly
+        // always (mostly with u = 0 too: no pass at all)
+        k_hi[i] = if hi[1] < X_BIG && lp2d::solve_u(1.0, hi[1], &st.rows, -U_BIG, U_BIG).is_some() {
+            hi[1]
+        } else {
+            st.set_order(0);
+            let top = lp2d::solve([0.0, 1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
+            st.warm[0] = top.active;
+            top.y[1].max(0.0)
+        };
+        k_lo[i] = if lp2d::holds_at_rest(&st.rows) || lp2d::solve_u(1.0, 0.0, &st.rows, -U_BIG, U_BIG).is_some() {
+            0.0
+        } else {
+            st.set_order(1);
+            let bottom = lp2d::solve([0.0, -1.0], &st.rows, &st.order, lo, hi).ok_or(i)?;
+            st.warm[1] = bottom.active;
+            bottom.y[1].clamp(0.0, k_hi[i])
+        };
     }
     Ok(())
 }
@@ -700,16 +738,16 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     let t_start = Instant::now();
     // every buffer, sized once
     let z = || vec![0.0; np * n];
-    let mut c = Coeffs { n, dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
-    let (mut q, zero, mut t0, mut t1) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c, &mut q, &zero, &mut t0, &mut t1);
+    let inv_vel = lim.vel.as_ref().map_or(Vec::new(), |v| (0..2 * n).map(|k| 1.0 / if k % 2 == 0 { v.lo[k / 2] } else { v.hi[k / 2] }).collect());
+    let mut c = Coeffs { n, inv_vel, q: z(), dq: z(), ddq: z(), ta: z(), tb: z(), tc: z(), kv: z(), tool: vec![0.0; np] };
+    fill_coeffs(path, grid, lim, robot.as_deref_mut(), &mut c);
     let viscous = lim.tau.is_some() && c.kv.iter().any(|&k| k != 0.0);
     let t_dyn = t_start.elapsed().as_secs_f64();
     let mut sol = Solution { grid: grid.to_vec(), x: vec![0.0; np], u: vec![0.0; np], t: vec![0.0; np], k_lo: vec![0.0; np], k_hi: vec![0.0; np], mvc: vec![0.0; np], ..Default::default() };
     let mut delta = vec![0.0; np];
     let mut xv = vec![0.0; np];
     let mut x0: Option<Vec<f64>> = None;
-    let per_point = 4 * n + 2 + lim.user.as_ref().map_or(0, |u| 2 * u.m);
+    let per_point = 2 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m);
     let mut st = Stage::with_capacity(2 * per_point + 2);
     let mut buf: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
     let mut vals = vec![0.0; (opts.check_points.max(1) + 2) * check_width(n, lim)];
@@ -759,7 +797,11 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     }
     let t_c = Instant::now();
     let p = Problem { lim, c: &c, grid, delta: &delta, xv: &xv, x0: x0.as_deref(), scheme: opts.scheme };
-    max_velocity_curve(&p, &mut st, &mut sol.mvc);
+    if opts.mvc {
+        max_velocity_curve(&p, &mut st, &mut sol.mvc);
+    } else {
+        sol.mvc.clear();
+    }
     times(grid, &sol.x, &mut sol.t)?;
     sol.seconds = [t_dyn, t_lp, t_check + t_c.elapsed().as_secs_f64()];
     Ok(sol)
