@@ -628,19 +628,12 @@ pub(crate) fn answer<'py>(call: &str, f: impl FnOnce() -> PyResult<Bound<'py, Py
     Ok(a)
 }
 
-/// whether every value is finite: v * 0 is 0 for a finite v and NaN for an infinity or a NaN,
-/// summed in four independent lanes (vector adds, no branch per value)
+/// whether every value is finite: |v| < inf (false for a NaN), and-ed without a branch per
+/// value (compare and and-not: vectorised, no dependency chain through floating-point adds as
+/// the former sum of v * 0 had, which cost a 6-joint regressor's check 5 % of the call)
 #[inline(always)]
 fn all_finite(data: &[f64]) -> bool {
-    let mut acc = [0.0f64; 4];
-    let mut chunks = data.chunks_exact(4);
-    for c in &mut chunks {
-        for k in 0..4 {
-            acc[k] += c[k] * 0.0;
-        }
-    }
-    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
-    (acc[0] + acc[1] + acc[2] + acc[3] + rest) == 0.0
+    data.iter().fold(true, |ok, v| ok & (v.abs() < f64::INFINITY))
 }
 
 /// the `answer` check on one result object

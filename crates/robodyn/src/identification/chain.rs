@@ -120,10 +120,6 @@ impl Pack for f64 {
     /// in a batch group)
     #[inline(always)]
     fn carry_body<const F: bool>(links: &[RzLink], cs: &[(f64, f64)], i: usize, mom: [V3<f64>; 6], frc: [(V3<f64>, V3<f64>); 4], io: &mut GroupIo<'_>, col: usize) {
-        let mut csl = [(Lanes::<4>::splat(0.0), Lanes::<4>::splat(0.0)); MAX_DOF];
-        for (k, &(c, s)) in cs.iter().enumerate().take(i + 1) {
-            csl[k] = (Lanes::splat(c), Lanes::splat(s));
-        }
         // up to four columns into the lanes (zeros beyond)
         let pack = |v: &[V3<f64>]| -> V3<Lanes<4>> {
             let mut o = V3 { x: Lanes::<4>::splat(0.0), y: Lanes::<4>::splat(0.0), z: Lanes::<4>::splat(0.0) };
@@ -132,20 +128,21 @@ impl Pack for f64 {
             }
             o
         };
-        carry_packed::<F>(links, &csl, i, pack(&mom[..4]), None, io, col, 4);
-        carry_packed::<F>(links, &csl, i, pack(&mom[4..]), None, io, col + 4, 2);
+        carry_packed::<F>(links, cs, i, pack(&mom[..4]), None, io, col, 4);
+        carry_packed::<F>(links, cs, i, pack(&mom[4..]), None, io, col + 4, 2);
         let (fm_, ff) = ([frc[0].0, frc[1].0, frc[2].0, frc[3].0], [frc[0].1, frc[1].1, frc[2].1, frc[3].1]);
-        carry_packed::<F>(links, &csl, i, pack(&fm_), Some(pack(&ff)), io, col + 6, 4);
+        carry_packed::<F>(links, cs, i, pack(&fm_), Some(pack(&ff)), io, col + 6, 4);
     }
 }
 
 
 /// `width` columns of one state side by side in four lanes, from `col`: pure moments m (f None,
 /// as `carry_moment`) or forces (m, f) (as `carry_force`), row k getting lane j's z in
-/// out[k p + col + j]
+/// out[k p + col + j]; joint k's (cos, sin) splat to the lanes where used (a table of them
+/// splat per body, zeroed for MAX_DOF joints, was 1 kB of memset per body: 5 % of a UR5 call)
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn carry_packed<const F: bool>(links: &[RzLink], cs: &[(Lanes<4>, Lanes<4>)], i: usize, mut m: V3<Lanes<4>>, mut f: Option<V3<Lanes<4>>>, io: &mut GroupIo<'_>, col: usize, width: usize) {
+fn carry_packed<const F: bool>(links: &[RzLink], cs: &[(f64, f64)], i: usize, mut m: V3<Lanes<4>>, mut f: Option<V3<Lanes<4>>>, io: &mut GroupIo<'_>, col: usize, width: usize) {
     let p = io.p;
     let mut store = |k: usize, z: Lanes<4>| {
         for (o, v) in io.out[k * p + col..k * p + col + width].iter_mut().zip(z.0) {
@@ -158,12 +155,13 @@ fn carry_packed<const F: bool>(links: &[RzLink], cs: &[(Lanes<4>, Lanes<4>)], i:
         if k == 0 {
             break;
         }
+        let csk = (Lanes::splat(cs[k].0), Lanes::splat(cs[k].1));
         match f {
             Some(fk) => {
-                let (a, b) = force_up::<Lanes<4>, F>(&links[k], cs[k], m, fk);
+                let (a, b) = force_up::<Lanes<4>, F>(&links[k], csk, m, fk);
                 (m, f) = (a, Some(b));
             }
-            None => m = moment_up::<Lanes<4>, F>(&links[k], cs[k], m),
+            None => m = moment_up::<Lanes<4>, F>(&links[k], csk, m),
         }
         k -= 1;
     }
