@@ -230,6 +230,15 @@ fn run<const W: usize, const F: bool>(model: &Model, qs: &[f64], out: &mut [f64]
         let post = fold_tool(&mut js, &model.tool_in_body);
         // sin and cos of the folded tool step's theta, once for all blocks
         let tool_sc = js.get(n).map_or((0.0, 1.0), |jt| (jt.theta.sin(), jt.theta.cos()));
+        #[cfg(target_arch = "x86_64")]
+        if W == 4 && F {
+            // SAFETY: F with W = 4 is the AVX2 + FMA build of `dispatch!`, run on a CPU that has them
+            unsafe { avx2::run_fast(&js, tool_sc, &model.base_xz, &post, n, qf, of) };
+            for (qb, ob) in qt.chunks_exact(n).zip(ot.chunks_exact_mut(16)) {
+                block::<1>(model, qb, ob);
+            }
+            return;
+        }
         for (qb, ob) in qf.chunks_exact(W * n).zip(of.chunks_exact_mut(W * 16)) {
             block_fast::<W, F>(&js, tool_sc, &model.base_xz, &post, n, qb, ob);
         }
@@ -286,6 +295,121 @@ pub fn fk_chain_batch(model: &Model, qs: &[f64], out: &mut [f64]) {
     let rows = qs.len() / n;
     debug_assert!(out.len() == rows * 16);
     run_rows(model, &qs[..rows * n], &mut out[..rows * 16]);
+}
+
+/// The AVX2 + FMA twin of `block_fast` (4 configurations per register), written with intrinsics:
+/// the lane code of `block_fast` left the compiler 16 ymm registers for 12 pose lanes, sin, cos
+/// and the joint constants, so it spilled, and it wrote the poses out with 64 scalar extracts and
+/// stores per block. Here each block first takes sin / cos of every joint (`sin_cos`, the same
+/// operations as `math::sin_cos_lanes_f::<4, true>`, so bit for bit its values), then runs each
+/// row of [R | p] through the joints on its own (the rows of R Rx Rz and of p + R t need their
+/// own row only: 4 registers, the joint constants as memory operands), and stores each row of
+/// the 4 poses by a 4x4 transpose (4 unpacks, 4 lane-half permutes, 4 stores).
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::FastJoint;
+    use crate::math::{Mat3, Se3};
+    use std::arch::x86_64::*;
+
+    /// -x (the sign bit flipped, as the lanes' negation)
+    #[inline(always)]
+    unsafe fn neg(x: __m256d) -> __m256d {
+        _mm256_xor_pd(x, _mm256_set1_pd(-0.0))
+    }
+
+    /// sin and cos of 4 angles below 1e5 rad in magnitude (`fk_chain_rows` checks it): the
+    /// reduction, polynomials (Estrin) and quadrant fix-up of `math::sin_cos_lanes_f::<4, true>`
+    #[inline(always)]
+    #[allow(clippy::excessive_precision)]
+    unsafe fn sin_cos(x: __m256d) -> (__m256d, __m256d) {
+        const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+        const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+        const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+        const S: [f64; 6] = [-1.666_666_666_666_663_243_48e-1, 8.333_333_333_322_489_461_24e-3, -1.984_126_982_985_794_931_34e-4, 2.755_731_370_707_006_767_89e-6, -2.505_076_025_340_686_341_95e-8, 1.589_690_995_211_550_102_21e-10];
+        const C: [f64; 6] = [4.166_666_666_666_660_190_37e-2, -1.388_888_888_887_410_957_49e-3, 2.480_158_728_947_672_941_78e-5, -2.755_731_435_139_066_330_35e-7, 2.087_572_321_298_174_827_90e-9, -1.135_964_755_778_819_482_65e-11];
+        const MAGIC: f64 = 6_755_399_441_055_744.0;
+        let v = _mm256_set1_pd;
+        let t = _mm256_fmadd_pd(x, v(std::f64::consts::FRAC_2_PI), v(MAGIC));
+        let kb = _mm256_castpd_si256(t);
+        let k = _mm256_sub_pd(t, v(MAGIC));
+        let r = _mm256_fnmadd_pd(k, v(PIO2_2T), _mm256_fnmadd_pd(k, v(PIO2_2), _mm256_fnmadd_pd(k, v(PIO2_1), x)));
+        let z = _mm256_mul_pd(r, r);
+        let z2 = _mm256_mul_pd(z, z);
+        let z4 = _mm256_mul_pd(z2, z2);
+        let poly = |p: &[f64; 6]| _mm256_fmadd_pd(z4, _mm256_fmadd_pd(z, v(p[5]), v(p[4])), _mm256_fmadd_pd(z2, _mm256_fmadd_pd(z, v(p[3]), v(p[2])), _mm256_fmadd_pd(z, v(p[1]), v(p[0]))));
+        let (sp, cp) = (poly(&S), poly(&C));
+        let sr = _mm256_fmadd_pd(_mm256_mul_pd(r, z), sp, r);
+        let cr = _mm256_fmadd_pd(z2, cp, _mm256_fnmadd_pd(v(0.5), z, v(1.0)));
+        // odd quadrant: swap (the blend reads the sign bit, here bit 0 of k); sin negated for
+        // k = 2, 3 and cos for k = 1, 2 (mod 4)
+        let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(kb));
+        let (s0, c0) = (_mm256_blendv_pd(sr, cr, odd), _mm256_blendv_pd(cr, sr, odd));
+        let two = _mm256_set1_epi64x(2);
+        let ss = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(kb, two)));
+        let cs = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(kb, _mm256_set1_epi64x(1)), two)));
+        (_mm256_xor_pd(s0, ss), _mm256_xor_pd(c0, cs))
+    }
+
+    /// rows r0..r3 (lanes) stored transposed: out[l * 16..l * 16 + 4] = (r0[l], r1[l], r2[l], r3[l])
+    #[inline(always)]
+    unsafe fn store_t(r: [__m256d; 4], out: *mut f64) {
+        let t0 = _mm256_unpacklo_pd(r[0], r[1]);
+        let t1 = _mm256_unpackhi_pd(r[0], r[1]);
+        let t2 = _mm256_unpacklo_pd(r[2], r[3]);
+        let t3 = _mm256_unpackhi_pd(r[2], r[3]);
+        _mm256_storeu_pd(out, _mm256_permute2f128_pd::<0x20>(t0, t2));
+        _mm256_storeu_pd(out.add(16), _mm256_permute2f128_pd::<0x20>(t1, t3));
+        _mm256_storeu_pd(out.add(32), _mm256_permute2f128_pd::<0x31>(t0, t2));
+        _mm256_storeu_pd(out.add(48), _mm256_permute2f128_pd::<0x31>(t1, t3));
+    }
+
+    /// the tool poses of the rows of `q` (a multiple of 4 rows of n) into `out` (16 values a row)
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) unsafe fn run_fast(js: &[FastJoint], tool_sc: (f64, f64), base: &Se3, post: &Se3, n: usize, q: &[f64], out: &mut [f64]) {
+        let rows = q.len() / n;
+        assert!(rows % 4 == 0 && out.len() >= rows * 16 && js.len() >= n);
+        let v = _mm256_set1_pd;
+        // per joint: cos alpha, sin alpha, t, theta; then sin and cos of a block's angles
+        let sj: Vec<[__m256d; 6]> = js.iter().map(|j| [v(j.ca), v(j.sa), v(j.t[0]), v(j.t[1]), v(j.t[2]), v(j.theta)]).collect();
+        let mut sc: Vec<[__m256d; 2]> = vec![[v(tool_sc.0), v(tool_sc.1)]; js.len()];
+        let post_r = (post.r != Mat3::identity()).then(|| [0, 1, 2].map(|k| [0, 1, 2].map(|j| v(post.r[(k, j)]))));
+        let post_p = [v(post.p[0]), v(post.p[1]), v(post.p[2])];
+        for b in 0..rows / 4 {
+            let qb = q.as_ptr().add(4 * b * n);
+            for (k, (x, o)) in sj.iter().zip(sc.iter_mut()).take(n).enumerate() {
+                let a = _mm256_set_pd(*qb.add(3 * n + k), *qb.add(2 * n + k), *qb.add(n + k), *qb.add(k));
+                let (s, c) = sin_cos(_mm256_add_pd(a, x[5]));
+                *o = [s, c];
+            }
+            let ob = out.as_mut_ptr().add(64 * b);
+            for i in 0..3 {
+                let (mut a0, mut a1, mut a2, mut p) = (v(base.r[(i, 0)]), v(base.r[(i, 1)]), v(base.r[(i, 2)]), v(base.p[i]));
+                for (x, [s, c]) in sj.iter().zip(sc.iter()) {
+                    // p_i += (R t)_i; R_i <- R_i Rx(alpha) Rz(q) (`simd::rx_rz`)
+                    p = _mm256_fmadd_pd(a0, x[2], _mm256_fmadd_pd(a1, x[3], _mm256_fmadd_pd(a2, x[4], p)));
+                    let d1 = _mm256_fmadd_pd(a1, x[0], _mm256_mul_pd(a2, x[1]));
+                    let d2 = _mm256_fmadd_pd(a2, x[0], neg(_mm256_mul_pd(a1, x[1])));
+                    let n0 = _mm256_fmadd_pd(a0, *c, _mm256_mul_pd(d1, *s));
+                    let n1 = _mm256_fmadd_pd(d1, *c, neg(_mm256_mul_pd(a0, *s)));
+                    (a0, a1, a2) = (n0, n1, d2);
+                }
+                // row i of x * post
+                let tp = _mm256_fmadd_pd(a0, post_p[0], _mm256_fmadd_pd(a1, post_p[1], _mm256_fmadd_pd(a2, post_p[2], p)));
+                let row = match &post_r {
+                    Some(r) => {
+                        let col = |j: usize| _mm256_fmadd_pd(a0, r[0][j], _mm256_fmadd_pd(a1, r[1][j], _mm256_mul_pd(a2, r[2][j])));
+                        [col(0), col(1), col(2), tp]
+                    }
+                    None => [a0, a1, a2, tp],
+                };
+                store_t(row, ob.add(4 * i));
+            }
+            let last = _mm256_set_pd(1.0, 0.0, 0.0, 0.0);
+            for l in 0..4 {
+                _mm256_storeu_pd(ob.add(16 * l + 12), last);
+            }
+        }
+    }
 }
 
 #[cfg(test)]
