@@ -866,9 +866,11 @@ where
     G: Fn(&ModelRef, &[f64], &mut [f64]) + Sync,
 {
     let n = q.len;
+    // the prismatic limits, row by row, only where the model has a prismatic joint
+    let limits = enforce && model.joints.iter().any(|j| j.jtype == robodyn::JointType::Prismatic);
     let failed = par_chunks(py, out, out_len, chunk, |r0, o, _| {
         let qc = &q.data[r0 * n..(r0 + o.len() / out_len.max(1)) * n];
-        if enforce && qc.chunks_exact(n).any(|row| model.check_prismatic_limits(row).is_err()) {
+        if limits && qc.chunks_exact(n).any(|row| model.check_prismatic_limits(row).is_err()) {
             return Err((r0, ()));
         }
         if fast(model, qc, o) {

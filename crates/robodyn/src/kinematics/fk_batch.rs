@@ -320,14 +320,8 @@ mod avx2 {
     /// sin and cos of 4 angles below 1e5 rad in magnitude (`fk_chain_rows` checks it): the
     /// reduction, polynomials (Estrin) and quadrant fix-up of `math::sin_cos_lanes_f::<4, true>`
     #[inline(always)]
-    #[allow(clippy::excessive_precision)]
     unsafe fn sin_cos(x: __m256d) -> (__m256d, __m256d) {
-        const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-        const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-        const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
-        const S: [f64; 6] = [-1.666_666_666_666_663_243_48e-1, 8.333_333_333_322_489_461_24e-3, -1.984_126_982_985_794_931_34e-4, 2.755_731_370_707_006_767_89e-6, -2.505_076_025_340_686_341_95e-8, 1.589_690_995_211_550_102_21e-10];
-        const C: [f64; 6] = [4.166_666_666_666_660_190_37e-2, -1.388_888_888_887_410_957_49e-3, 2.480_158_728_947_672_941_78e-5, -2.755_731_435_139_066_330_35e-7, 2.087_572_321_298_174_827_90e-9, -1.135_964_755_778_819_482_65e-11];
-        const MAGIC: f64 = 6_755_399_441_055_744.0;
+        use crate::math::trig::sc_consts::{C, MAGIC, PIO2_1, PIO2_2, PIO2_2T, S};
         let v = _mm256_set1_pd;
         let t = _mm256_fmadd_pd(x, v(std::f64::consts::FRAC_2_PI), v(MAGIC));
         let kb = _mm256_castpd_si256(t);

@@ -24,18 +24,25 @@ fn neg_mul_add_if<const F: bool>(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// the constants of `sin_cos_lanes_f` (also read by its AVX2 twin in `kinematics::fk_batch`):
+/// pi/2 in three parts (Cody–Waite), the fdlibm kernel polynomials of sin and cos, 1.5 * 2^52
+#[allow(clippy::excessive_precision)]
+pub(crate) mod sc_consts {
+    pub(crate) const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
+    pub(crate) const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
+    pub(crate) const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
+    pub(crate) const S: [f64; 6] = [-1.666_666_666_666_663_243_48e-1, 8.333_333_333_322_489_461_24e-3, -1.984_126_982_985_794_931_34e-4, 2.755_731_370_707_006_767_89e-6, -2.505_076_025_340_686_341_95e-8, 1.589_690_995_211_550_102_21e-10];
+    pub(crate) const C: [f64; 6] = [4.166_666_666_666_660_190_37e-2, -1.388_888_888_887_410_957_49e-3, 2.480_158_728_947_672_941_78e-5, -2.755_731_435_139_066_330_35e-7, 2.087_572_321_298_174_827_90e-9, -1.135_964_755_778_819_482_65e-11];
+    pub(crate) const MAGIC: f64 = 6_755_399_441_055_744.0;
+}
+
 /// sin and cos of N angles, branch-free: Cody–Waite reduction by pi/2 (round to nearest by the
 /// 1.5 * 2^52 trick) and the fdlibm kernel polynomials, about 1 ulp for |x| < 1e5, libm's for the
 /// lanes beyond (and NaN); `F`: fused multiply-adds (only in builds compiled with FMA)
 #[inline(always)]
 #[allow(clippy::excessive_precision, clippy::needless_range_loop)]
 pub fn sin_cos_lanes_f<const N: usize, const F: bool>(x: [f64; N]) -> ([f64; N], [f64; N]) {
-    const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-    const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-    const PIO2_2T: f64 = 2.022_266_248_795_950_631_54e-21;
-    const S: [f64; 6] = [-1.666_666_666_666_663_243_48e-1, 8.333_333_333_322_489_461_24e-3, -1.984_126_982_985_794_931_34e-4, 2.755_731_370_707_006_767_89e-6, -2.505_076_025_340_686_341_95e-8, 1.589_690_995_211_550_102_21e-10];
-    const C: [f64; 6] = [4.166_666_666_666_660_190_37e-2, -1.388_888_888_887_410_957_49e-3, 2.480_158_728_947_672_941_78e-5, -2.755_731_435_139_066_330_35e-7, 2.087_572_321_298_174_827_90e-9, -1.135_964_755_778_819_482_65e-11];
-    const MAGIC: f64 = 6_755_399_441_055_744.0; // 1.5 * 2^52
+    use sc_consts::{C, MAGIC, PIO2_1, PIO2_2, PIO2_2T, S};
     let (fm, fnm) = (mul_add_if::<F>, neg_mul_add_if::<F>);
     let mut s_out = [0.0; N];
     let mut c_out = [0.0; N];

@@ -60,9 +60,9 @@ pub(crate) fn spd_solve<const N: usize, const F: bool>(l: &mut [f64], n: usize, 
     let n = dim::<N>(n);
     let (l, r) = (&mut l[..n * n], &mut r[..n]);
     // row i: u_ij = L_ij D_j = m_ij - sum_k<j u_ik L_jk, D_i = m_ii - sum_k<i u_ik L_ik; 1 / D_i kept
-    let mut inv = [0.0; MAX_DOF];
+    // u: row i's u_ij for j < i, each written before it is read (one buffer for every row)
+    let (mut inv, mut u) = ([0.0; MAX_DOF], [0.0; MAX_DOF]);
     for i in 0..n {
-        let mut u = [0.0; MAX_DOF];
         for j in 0..i {
             let mut t = l[i * n + j];
             for k in 0..j {
