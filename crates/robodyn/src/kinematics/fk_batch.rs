@@ -320,7 +320,7 @@ mod avx2 {
     /// sin and cos of 4 angles below 1e5 rad in magnitude (`fk_chain_rows` checks it): the
     /// reduction, polynomials (Estrin) and quadrant fix-up of `math::sin_cos_lanes_f::<4, true>`
     #[inline(always)]
-    unsafe fn sin_cos(x: __m256d) -> (__m256d, __m256d) {
+    pub(super) unsafe fn sin_cos(x: __m256d) -> (__m256d, __m256d) {
         use crate::math::trig::sc_consts::{C, MAGIC, PIO2_1, PIO2_2, PIO2_2T, S};
         let v = _mm256_set1_pd;
         let t = _mm256_fmadd_pd(x, v(std::f64::consts::FRAC_2_PI), v(MAGIC));
@@ -450,6 +450,43 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx2_sin_cos_is_the_lane_sin_cos_bit_for_bit() {
+        if !(std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")) {
+            return; // no AVX2 here: the twin never runs (the lane code is tested by the others)
+        }
+        let p = std::f64::consts::FRAC_PI_4;
+        // quadrant boundaries (k pi / 4 and beside), signed zeros, small and large angles
+        let mut xs: Vec<f64> = (-40..=40).flat_map(|k| [k as f64 * p, k as f64 * p + 1e-12, k as f64 * p - 1e-9]).collect();
+        xs.extend([0.0, -0.0, 1e-300, -3e-8, 123.456, -9.9e4, 99_999.9, 0.5, 2.0, -6.283185307179586]);
+        xs.extend((0..400).map(|i| ((i * 7919) % 2000) as f64 * 0.37 - 370.0));
+        while xs.len() % 4 != 0 {
+            xs.push(1.0);
+        }
+        for x in xs.chunks_exact(4) {
+            let x = [x[0], x[1], x[2], x[3]];
+            let (s, c) = crate::math::sin_cos_lanes_f::<4, true>(x);
+            // SAFETY: the CPU has AVX2 and FMA (checked above)
+            let (ts, tc) = unsafe { avx2_sin_cos_lanes(x) };
+            for l in 0..4 {
+                assert_eq!((ts[l].to_bits(), tc[l].to_bits()), (s[l].to_bits(), c[l].to_bits()), "x = {}", x[l]);
+            }
+        }
+    }
+
+    /// the twin's sin / cos of 4 angles, as arrays
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn avx2_sin_cos_lanes(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
+        use std::arch::x86_64::*;
+        let (s, c) = avx2::sin_cos(_mm256_loadu_pd(x.as_ptr()));
+        let (mut so, mut co) = ([0.0; 4], [0.0; 4]);
+        _mm256_storeu_pd(so.as_mut_ptr(), s);
+        _mm256_storeu_pd(co.as_mut_ptr(), c);
+        (so, co)
     }
 
     #[test]
