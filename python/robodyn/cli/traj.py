@@ -282,7 +282,7 @@ def _time_optimal(args, robot, vmax, amax):
     if args.tau_scale is not None:
         if not args.tau_scale > 0:
             raise ValueError(f"--tau-scale must be > 0, got {args.tau_scale}")
-        tmax = np.asarray(getattr(robot, "_desc", {}).get("taumax", np.full(robot.dof, np.inf)), dtype=float)
+        tmax = robot.taumax
         if not np.all(np.isfinite(tmax)):
             raise ValueError(f"--tau-scale: {robot.name} has no torque limits in its model (URDF <limit effort=...>)")
         tau = args.tau_scale * tmax
