@@ -7,9 +7,10 @@ gravity torque on the path, at least 30 % of the datasheet). Both run on the sam
 (N = 100, 500, 1000 gridpoints, interpolation scheme) without robodyn's dense check, so the two
 do the same work; the durations are compared. "public ms" times robodyn's public call
 `rt.time_optimal(rt.spline_path(w), ...)` (argument checks, the dense check between gridpoints,
-the Trajectory). Per gridpoint cost split of the timed call: dynamics (the torque coefficients:
-three batched RNEA passes), LPs (backward and forward passes), the rest (the spline, argument
-conversion, the output arrays, sampling 64 times).
+the Trajectory); "check %" is the dense check's share of it (its torques batched through the
+chain RNEA, 64 intervals at a time). Per gridpoint cost split of the timed call: dynamics (the
+torque coefficients: three batched RNEA passes), LPs (backward and forward passes), the rest (the
+spline, argument conversion, the output arrays, sampling 64 times).
 
 The case "v+a+user" adds a user second-order constraint (the weighted joint acceleration
 w . qdd in [-6, 6], w = (1, -1, 1, -1, 1, -1, 1)): robodyn's PathConstraint (rows built from the
@@ -87,11 +88,11 @@ def main():
     paths = [random_waypoints(robot, rng) for _ in range(2 if args.quick else args.paths)]
     reps = 2 if args.quick else 3
     print(f"TOPP-RA on the Panda, {len(paths)} random 5-waypoint paths, best of {reps}; load: {os.getloadavg()[0]:.1f}")
-    print(f"{'case':<10}{'N':>6}{'toppra ms':>11}{'robodyn ms':>12}{'ratio':>9}{'public ms':>11}"
+    print(f"{'case':<10}{'N':>6}{'toppra ms':>11}{'robodyn ms':>12}{'ratio':>9}{'public ms':>11}{'check %':>9}"
           f"{'max |dT|/T':>12}{'ns/gp dyn':>11}{'ns/gp LP':>10}{'ns/gp rest':>11}")
     for case in ("v+a", "v+a+tau", "v+a+user"):
         for N in (100, 500, 1000):
-            tp, tr_, tc, dts, split = [], [], [], [], np.zeros(3)
+            tp, tr_, tc, chk, dts, split = [], [], [], [], [], np.zeros(3)
             for w in paths:
                 tau = binding_tau(robot, w) if case == "v+a+tau" else None
                 grid = np.linspace(0, 1, N)
@@ -112,18 +113,19 @@ def main():
                 # the public call: validation, the dense check (robodyn's default), the Trajectory
                 cons = [rt.PathConstraint((p(grid, 1) @ WEIGHTS)[:, None], (p(grid, 2) @ WEIGHTS)[:, None], 0.0, -USER_BOUND,
                                          USER_BOUND)]
-                t_chk, _ = best(lambda: rt.time_optimal(rt.spline_path(w), robot, VMAX, AMAX, tau, gridpoints=grid,
+                t_chk, tr = best(lambda: rt.time_optimal(rt.spline_path(w), robot, VMAX, AMAX, tau, gridpoints=grid,
                                                         friction=False, constraints=cons if user else None), reps)
                 tp.append(t_peer)
                 tr_.append(t_ours)
                 tc.append(t_chk)
+                chk.append(tr.solution["seconds"][2])
                 dts.append(abs(d_ours - d_peer) / d_peer)
                 dyn, lp, _ = sol["seconds"]
                 split += np.array([dyn, lp, max(t_ours - dyn - lp, 0.0)]) / N
-            tp, tr_, tc = np.sum(tp), np.sum(tr_), np.sum(tc)
+            tp, tr_, tc, chk = np.sum(tp), np.sum(tr_), np.sum(tc), np.sum(chk)
             split = split / len(paths) * 1e9
             print(f"{case:<10}{N:>6}{tp / len(paths) * 1e3:>11.2f}{tr_ / len(paths) * 1e3:>12.3f}{tr_ / tp:>8.4f}x"
-                  f"{tc / len(paths) * 1e3:>11.3f}{max(dts):>12.1e}{split[0]:>11.0f}{split[1]:>10.0f}{split[2]:>11.0f}")
+                  f"{tc / len(paths) * 1e3:>11.3f}{100 * chk / tc:>8.0f}%{max(dts):>12.1e}{split[0]:>11.0f}{split[1]:>10.0f}{split[2]:>11.0f}")
     print("CPU: 2-core AMD EPYC, AVX2 + FMA, no AVX-512 (shared with other jobs: ratios, not absolute times)")
 
 

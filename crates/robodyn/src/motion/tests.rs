@@ -236,3 +236,105 @@ fn torque_coefficients_batched_and_one_by_one() {
         }
     }
 }
+
+/// a Panda-like arm (its modified-DH table, made-up inertias, viscous and Coulomb friction): a
+/// revolute-z chain, so the dense check runs on the batched kernel
+fn panda_like() -> crate::Model {
+    let p = std::f64::consts::FRAC_PI_2;
+    let rows = [(0.0, 0.0, 0.333), (0.0, -p, 0.0), (0.0, p, 0.316), (0.0825, p, 0.0), (-0.0825, -p, 0.384), (0.0, p, 0.0), (0.088, p, 0.0)];
+    let links: Vec<DhLink> = rows
+        .iter()
+        .enumerate()
+        .map(|(k, &(a, al, d))| {
+            let mut l = DhLink::revolute(a, al, d, 0.0);
+            l.mass = 4.0 - 0.45 * k as f64;
+            l.com = Vec3::new(0.02 * k as f64, -0.03, 0.05 - 0.01 * k as f64);
+            l.inertia = crate::math::Mat3::from_diagonal(&Vec3::new(0.03, 0.025 + 0.002 * k as f64, 0.01));
+            l.viscous = 0.5 - 0.05 * k as f64;
+            l.coulomb = 0.1 - 0.01 * k as f64;
+            l
+        })
+        .collect();
+    model_from_dh("panda-like", &links, Convention::Modified, Se3::identity(), Se3::identity()).unwrap()
+}
+
+/// the dense check with its torques batched through the chain kernel equals one RNEA per sample
+/// (the path of every other robot) on random Panda paths under v, a and torque limits that
+/// bind, friction on and off, with a tool-speed limit or a user row: each interval's excess to
+/// 1e-12 and the whole parameterisation (tightening rounds, durations) alike
+#[test]
+fn dense_check_batched_equals_one_rnea_per_sample() {
+    use super::spline::{cubic_spline, Boundary, EndCondition::NotAKnot};
+    use super::toppra::{dense_check, time_optimal_with, CheckWork, ToolSpeed};
+    use crate::dynamics::rnea::inverse_dynamics;
+    let model = panda_like();
+    assert!(model.derived.rz.is_some());
+    let n = 7;
+    let mut data = Data::new(&model);
+    let mut general = model.clone();
+    general.derived.rz = None;
+    let mut general_data = Data::new(&general);
+    let mut seed = 12345u64;
+    let mut rnd = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let (mut tightened, mut cases) = (0, 0);
+    for path_no in 0..4 {
+        let y: Vec<f64> = (0..5 * n).map(|_| 1.5 * rnd()).collect();
+        let s: Vec<f64> = (0..5).map(|k| k as f64 / 4.0).collect();
+        let path = cubic_spline(&s, &y, n, &Boundary::Ends(NotAKnot, NotAKnot)).unwrap();
+        let grid = uniform(150 + 50 * path_no);
+        // torque limits 1.25 x the largest gravity torque on the path (+ 2 N m): they bind
+        let mut g = vec![0.0f64; n];
+        let (mut q, mut dq, mut ddq, mut t) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let rest = DynOptions { friction: false, ..DynOptions::new(&model) };
+        for &si in &grid {
+            path.eval(si, &mut q, &mut dq, &mut ddq);
+            inverse_dynamics(&model, &mut data, &q, &vec![0.0; n], &vec![0.0; n], &rest, None, &mut t);
+            g.iter_mut().zip(&t).for_each(|(g, t)| *g = g.max(t.abs()));
+        }
+        let hi: Vec<f64> = g.iter().map(|g| 1.25 * g + 2.0).collect();
+        let tau = Bounds { lo: hi.iter().map(|h| -h).collect(), hi };
+        for friction in [false, true] {
+            for extra in 0..3 {
+                let np = grid.len();
+                let user = (extra == 2).then(|| UserRows { m: 1, a: vec![0.3; np], b: vec![1.0; np], c: vec![0.0; np], lo: vec![-0.01; np], hi: vec![0.01; np] });
+                let tool_speed = (extra == 1).then_some(ToolSpeed { vmax: 0.9, point: [0.0, 0.0, 0.1] });
+                let lim = Limits { vel: Some(sym(2.0, n)), acc: Some(sym(6.0, n)), tau: Some(tau.clone()), tool_speed, user };
+                let opts = DynOptions { friction, ..DynOptions::new(&model) };
+                let what = format!("path {path_no}, friction {friction}, extra {extra}");
+                let mut sols = Vec::new();
+                for batched in [true, false] {
+                    let mut rb = Robot { model: &model, data: &mut data, opts };
+                    sols.push(time_optimal_with(&path, Some(&mut rb), &lim, &grid, &Options::default(), batched).unwrap_or_else(|e| panic!("{what}: {e}")));
+                }
+                let (a, b) = (&sols[0], &sols[1]);
+                assert_eq!(a.rounds, b.rounds, "{what}");
+                assert!((a.duration() - b.duration()).abs() <= 1e-12 * b.duration(), "{what}: {} {}", a.duration(), b.duration());
+                assert!((a.worst - b.worst).abs() <= 1e-12, "{what}: {} {}", a.worst, b.worst);
+                // each interval's excess at the first round's solution (no tightening: limits hit)
+                let first = Options { max_rounds: 0, ..Options::default() };
+                let mut rb = Robot { model: &model, data: &mut data, opts };
+                let sol = time_optimal_with(&path, Some(&mut rb), &lim, &grid, &first, false).unwrap();
+                // batched, one chain RNEA per sample, the general RNEA (the model without its chain)
+                let mut ex = [vec![0.0; np - 1], vec![0.0; np - 1], vec![0.0; np - 1]];
+                let mut wk = CheckWork::new(n, &lim, 6);
+                for (k, e) in ex.iter_mut().enumerate() {
+                    let (md, dd) = if k < 2 { (&model, &mut data) } else { (&general, &mut general_data) };
+                    let mut rb = Robot { model: md, data: dd, opts };
+                    dense_check(&path, &lim, Some(&mut rb), &grid, &sol.x, &sol.u, k == 0, &mut wk, e);
+                }
+                for k in [0, 2] {
+                    let err = ex[k].iter().zip(&ex[1]).fold(0.0f64, |m, (p, q)| m.max((p - q).abs() / q.abs().max(1.0)));
+                    assert!(err <= 1e-12, "{what} ({k}): {err:e}");
+                }
+                assert!(ex[1].iter().any(|&e| e > 0.0) || sol.worst == 0.0, "{what}");
+                tightened += (a.rounds > 0) as usize;
+                cases += 1;
+            }
+        }
+    }
+    // the tightening decisions were exercised, not only the quiet case
+    assert!(tightened > 0 && tightened <= cases, "{tightened} of {cases}");
+}

@@ -19,7 +19,8 @@
 //!
 //! 1. backward pass: the controllable sets K_i = [x_lo, x_hi] (Alg. 1, eq. 12), two LPs per stage;
 //! 2. forward pass: greedy x_{i+1} = max reachable within K_{i+1} (Alg. 1, line 8);
-//! 3. dense check: every interval sampled between its gridpoints with the true dynamics; where a
+//! 3. dense check: every interval sampled between its gridpoints with the true dynamics (the
+//!    torques of 64 intervals' samples at a time through the batched chain RNEA); where a
 //!    limit is exceeded by more than `tol` (relative), the limits at that interval's gridpoints are
 //!    tightened by the excess and the parameterisation runs again.
 use super::lp2d;
@@ -563,58 +564,138 @@ fn check_width(n: usize, lim: &Limits) -> usize {
     3 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m)
 }
 
-/// the largest relative excess of any limit on interval i (grid[i]..grid[i+1], x = x0 at its
-/// start, s_ddot = u) at `m` interior points and both ends (each limit's peak between the points
-/// by parabolic interpolation); `vals` holds (m + 2, check_width)
+/// intervals per batch of the dense check: the torques of their samples in one call of the chain
+/// kernel (64 intervals x 8 samples = 512 states, whole AVX2 / AVX-512 registers)
+const CHECK_CHUNK: usize = 64;
+
+/// work buffers of the dense check, sized once per call for `CHECK_CHUNK` intervals of m + 2
+/// samples each (rows = CHECK_CHUNK (m + 2)): q, q', q'', qd, qdd and tau (rows, n) row-major,
+/// s_dot (rows,), the relative excess of every limit `vals` (rows, check_width)
+pub(super) struct CheckWork {
+    m: usize,
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    ddq: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    sd: Vec<f64>,
+    vals: Vec<f64>,
+}
+
+impl CheckWork {
+    /// the buffers of m interior points per interval
+    pub(super) fn new(n: usize, lim: &Limits, m: usize) -> CheckWork {
+        let rows = CHECK_CHUNK * (m + 2);
+        let z = |w: usize| vec![0.0; rows * w];
+        CheckWork { m, q: z(n), dq: z(n), ddq: z(n), qd: z(n), qdd: z(n), tau: z(n), sd: z(1), vals: z(check_width(n, lim)) }
+    }
+}
+
+/// the m + 2 samples of interval i (grid[i]..grid[i+1], x = x0 at its start, s_ddot = u) into
+/// rows r0.. of `wk`: the path, qd, qdd, s_dot and every limit's relative excess but the torque's
 #[allow(clippy::too_many_arguments)]
-fn interval_excess(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], i: usize, x0: f64, u: f64, m: usize, buf: &mut [Vec<f64>; 5], vals: &mut [f64]) -> f64 {
+fn sample_interval(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], i: usize, x0: f64, u: f64, r0: usize, wk: &mut CheckWork) {
     let n = path.n;
+    let m = wk.m;
     let (s0, h) = (grid[i], grid[i + 1] - grid[i]);
-    let [q, dq, ddq, qd, qdd] = buf;
-    let rel = |v: f64, lo: f64, hi: f64| (v - hi).max(lo - v) / scale_of(lo, hi);
     let w = check_width(n, lim);
-    vals.fill(f64::NEG_INFINITY);
     for k in 0..m + 2 {
+        let r = r0 + k;
         let theta = k as f64 / (m + 1) as f64;
         let ds = h * theta;
         let x = (x0 + 2.0 * u * ds).max(0.0);
         let sd = x.sqrt();
+        wk.sd[r] = sd;
+        let rn = r * n..(r + 1) * n;
+        let (q, dq, ddq) = (&mut wk.q[rn.clone()], &mut wk.dq[rn.clone()], &mut wk.ddq[rn.clone()]);
         path.eval(s0 + ds, q, dq, ddq);
+        let (qd, qdd) = (&mut wk.qd[rn.clone()], &mut wk.qdd[rn]);
         for j in 0..n {
             qd[j] = dq[j] * sd;
             qdd[j] = dq[j] * u + ddq[j] * x;
         }
-        let row = &mut vals[k * w..(k + 1) * w];
+        let row = &mut wk.vals[r * w..(r + 1) * w];
+        row.fill(f64::NEG_INFINITY);
         if let Some(v) = &lim.vel {
-            (0..n).for_each(|j| row[j] = rel(qd[j], v.lo[j], v.hi[j]));
+            (0..n).for_each(|j| row[j] = rel_excess(qd[j], v.lo[j], v.hi[j]));
         }
         if let Some(a) = &lim.acc {
-            (0..n).for_each(|j| row[n + j] = rel(qdd[j], a.lo[j], a.hi[j]));
+            (0..n).for_each(|j| row[n + j] = rel_excess(qdd[j], a.lo[j], a.hi[j]));
         }
         if let Some(us) = &lim.user {
             // the rows interpolated linearly between the gridpoints
-            for r in 0..us.m {
-                let at = |v: &[f64]| lerp(v[i * us.m + r], v[(i + 1) * us.m + r], theta);
+            for c in 0..us.m {
+                let at = |v: &[f64]| lerp(v[i * us.m + c], v[(i + 1) * us.m + c], theta);
                 let val = at(&us.a) * u + at(&us.b) * x + at(&us.c);
-                row[3 * n + 1 + r] = rel(val, at(&us.lo), at(&us.hi));
+                row[3 * n + 1 + c] = rel_excess(val, at(&us.lo), at(&us.hi));
             }
         }
         if let (Some(ts), Some(rb)) = (&lim.tool_speed, robot.as_deref_mut()) {
             row[3 * n] = (tool_rate(rb.model, rb.data, q, dq, &ts.point) * sd - ts.vmax) / ts.vmax;
         }
-        if let (Some(t), Some(rb)) = (&lim.tau, robot.as_deref_mut()) {
-            // the true torque, friction included (dq is free again: it holds tau); at rest
-            // (s_dot = 0) Coulomb friction is that of the motion about to start or just ended,
-            // signed by q' as in the LP rows: qd a vanishing multiple of q'
-            if sd == 0.0 {
-                (0..n).for_each(|j| qd[j] = dq[j] * AT_REST);
-            }
-            inverse_dynamics(rb.model, rb.data, q, qd, qdd, &rb.opts, None, dq);
-            (0..n).for_each(|j| row[2 * n + j] = rel(dq[j], t.lo[j], t.hi[j]));
+        if sd == 0.0 {
+            // at rest (s_dot = 0) Coulomb friction is that of the motion about to start or just
+            // ended, signed by q' as in the LP rows: qd a vanishing multiple of q'
+            (0..n).for_each(|j| qd[j] = dq[j] * AT_REST);
         }
     }
-    let vals = &*vals;
-    (0..w).filter(|&c| vals[c] > f64::NEG_INFINITY).fold(0.0f64, |acc, c| acc.max(peak(|k| vals[k * w + c], m + 2)))
+}
+
+/// the true torques (friction included, as `rb.opts` says) of the first `rows` samples of `wk`:
+/// the batched chain kernel where the robot is a revolute-z chain (`batched`), else one RNEA per
+/// sample; their relative excess into the torque columns of `wk.vals`
+fn sample_torques(rb: &mut Robot, t: &Bounds, lim: &Limits, rows: usize, batched: bool, wk: &mut CheckWork) {
+    let model = rb.model;
+    let n = model.nv();
+    let rn = 0..rows * n;
+    match (&model.derived.rz, batched) {
+        (Some(chain), true) => {
+            use crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows;
+            inverse_dynamics_rows(model, chain, &wk.q[rn.clone()], &wk.qd[rn.clone()], n, &wk.qdd[rn.clone()], n, true, true, &rb.opts, &mut wk.tau[rn]);
+        }
+        _ => {
+            for r in 0..rows {
+                let rn = r * n..(r + 1) * n;
+                inverse_dynamics(model, rb.data, &wk.q[rn.clone()], &wk.qd[rn.clone()], &wk.qdd[rn.clone()], &rb.opts, None, &mut wk.tau[rn]);
+            }
+        }
+    }
+    let w = check_width(n, lim);
+    for r in 0..rows {
+        (0..n).for_each(|j| wk.vals[r * w + 2 * n + j] = rel_excess(wk.tau[r * n + j], t.lo[j], t.hi[j]));
+    }
+}
+
+/// the relative excess of v over [lo, hi] (negative inside)
+#[inline]
+fn rel_excess(v: f64, lo: f64, hi: f64) -> f64 {
+    (v - hi).max(lo - v) / scale_of(lo, hi)
+}
+
+/// dense check: the largest relative excess of any limit on every interval i (x_i, u_i of the
+/// solution) at m = `wk.m` interior points and both ends (each limit's peak between the points by
+/// parabolic interpolation) into `excess` (N,); the samples of `CHECK_CHUNK` intervals at a time,
+/// their torques batched through the chain kernel where `batched` and the robot is a chain
+#[allow(clippy::too_many_arguments)]
+pub(super) fn dense_check(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], x: &[f64], u: &[f64], batched: bool, wk: &mut CheckWork, excess: &mut [f64]) {
+    let n = path.n;
+    let per = wk.m + 2;
+    let w = check_width(n, lim);
+    let nn = grid.len() - 1;
+    for i0 in (0..nn).step_by(CHECK_CHUNK) {
+        let i1 = (i0 + CHECK_CHUNK).min(nn);
+        for i in i0..i1 {
+            sample_interval(path, lim, robot.as_deref_mut(), grid, i, x[i], u[i], (i - i0) * per, wk);
+        }
+        if let (Some(t), Some(rb)) = (&lim.tau, robot.as_deref_mut()) {
+            sample_torques(rb, t, lim, (i1 - i0) * per, batched, wk);
+        }
+        for i in i0..i1 {
+            let vals = &wk.vals[(i - i0) * per * w..(i - i0 + 1) * per * w];
+            excess[i] = (0..w).filter(|&c| vals[c] > f64::NEG_INFINITY).fold(0.0f64, |acc, c| acc.max(peak(|k| vals[k * w + c], per)));
+        }
+    }
 }
 
 /// the time at each gridpoint: Delta t_i = 2 Delta_i / (s_dot_i + s_dot_{i+1})
@@ -725,7 +806,14 @@ fn solve_round(p: &Problem, st: &mut Stage, opts: &Options, x0: &mut Option<Vec<
 /// let sol = time_optimal(&path, None, &lim, &grid, &Options::default()).unwrap();
 /// assert!((sol.duration() - 1.5).abs() < 2e-3);
 /// ```
-pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options) -> Result<Solution> {
+pub fn time_optimal(path: &CubicPath, robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options) -> Result<Solution> {
+    let batched = robot.as_ref().is_some_and(|rb| rb.model.derived.rz.is_some());
+    time_optimal_with(path, robot, lim, grid, opts, batched)
+}
+
+/// `time_optimal` with the dense check's torques batched through the chain kernel (`batched`,
+/// a chain robot only) or one RNEA per sample
+pub(super) fn time_optimal_with(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options, batched: bool) -> Result<Solution> {
     let n = path.n;
     check_grid(path, grid)?;
     let np = grid.len();
@@ -749,8 +837,8 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
     let mut x0: Option<Vec<f64>> = None;
     let per_point = 2 * n + 1 + lim.user.as_ref().map_or(0, |u| u.m);
     let mut st = Stage::with_capacity(2 * per_point + 2);
-    let mut buf: [Vec<f64>; 5] = std::array::from_fn(|_| vec![0.0; n]);
-    let mut vals = vec![0.0; (opts.check_points.max(1) + 2) * check_width(n, lim)];
+    let mut wk = CheckWork::new(n, lim, opts.check_points);
+    let mut excess = vec![0.0; np - 1];
     let (mut t_lp, mut t_check) = (0.0, 0.0);
     loop {
         let t_a = Instant::now();
@@ -778,8 +866,8 @@ pub fn time_optimal(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limit
         let t_b = Instant::now();
         let mut worst = 0.0f64;
         let mut any = false;
-        for i in 0..np - 1 {
-            let e = interval_excess(path, lim, robot.as_deref_mut(), grid, i, sol.x[i], sol.u[i], opts.check_points, &mut buf, &mut vals);
+        dense_check(path, lim, robot.as_deref_mut(), grid, &sol.x, &sol.u, batched, &mut wk, &mut excess);
+        for (i, &e) in excess.iter().enumerate() {
             worst = worst.max(e);
             if e > opts.tol {
                 any = true;
