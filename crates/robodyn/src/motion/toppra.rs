@@ -691,9 +691,9 @@ pub(super) fn dense_check(path: &CubicPath, lim: &Limits, mut robot: Option<&mut
         if let (Some(t), Some(rb)) = (&lim.tau, robot.as_deref_mut()) {
             sample_torques(rb, t, lim, (i1 - i0) * per, batched, wk);
         }
-        for i in i0..i1 {
-            let vals = &wk.vals[(i - i0) * per * w..(i - i0 + 1) * per * w];
-            excess[i] = (0..w).filter(|&c| vals[c] > f64::NEG_INFINITY).fold(0.0f64, |acc, c| acc.max(peak(|k| vals[k * w + c], per)));
+        for (r, e) in excess[i0..i1].iter_mut().enumerate() {
+            let vals = &wk.vals[r * per * w..(r + 1) * per * w];
+            *e = (0..w).filter(|&c| vals[c] > f64::NEG_INFINITY).fold(0.0f64, |acc, c| acc.max(peak(|k| vals[k * w + c], per)));
         }
     }
 }
