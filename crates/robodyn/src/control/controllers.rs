@@ -2,7 +2,7 @@
 //! symbols; e = q_d - q, e_dot = qd_d - qd throughout.
 use super::gain::Gain;
 use crate::math::linalg::{cholesky, cholesky_solve};
-use super::shared::law_torque;
+use super::shared::{law_torque, law_torque_n};
 use super::obstacles::{ObstacleTask, ObstacleWork};
 use super::signal::Signal;
 use crate::dynamics::kernels::fd::{by_dim, dim};
@@ -313,6 +313,24 @@ fn pd_accel<const N: usize>(n: usize, qdd_d: &[f64], kd: &Gain, ed: &[f64], kp: 
     kp.apply_add(e, a);
 }
 
+/// the computed-torque law on the shared terms with diagonal gains: e, e_dot, a = qdd_d +
+/// Kd e_dot + Kp e (`pd_accel`) and tau = M a + b0 (+ friction; `law_torque`) in one pass, the
+/// same arithmetic in the same order; n = N when N > 0
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn computed_torque_shared<const N: usize>(model: &Model, opts: &DynOptions, c: &CtrlIn<'_>, m: &[f64], b0: &[f64], kp: &Gain, kd: &Gain, e: &mut [f64], ed: &mut [f64], a: &mut [f64], tau: &mut [f64]) {
+    let n = dim::<N>(b0.len());
+    let (e, ed, a) = (&mut e[..n], &mut ed[..n], &mut a[..n]);
+    let (q, qd, q_d, qd_d, qdd_d) = (&c.q[..n], &c.qd[..n], &c.q_d[..n], &c.qd_d[..n], &c.qdd_d[..n]);
+    let (kpm, kdm) = (&kp.m[..n * n], &kd.m[..n * n]);
+    for i in 0..n {
+        e[i] = q_d[i] - q[i];
+        ed[i] = qd_d[i] - qd[i];
+        a[i] = qdd_d[i] + kdm[i * n + i] * ed[i] + kpm[i * n + i] * e[i];
+    }
+    law_torque_n::<N>(model, opts, m, b0, qd, a, tau);
+}
+
 /// y = sat(x) = clamp(x, -1, 1) (sign when the layer is 0)
 #[inline]
 fn sat(x: f64, phi: f64) -> f64 {
@@ -369,6 +387,14 @@ impl Controller for BuiltIn {
 
     fn eval(&mut self, c: &CtrlIn<'_>, x: &[f64], tau: &mut [f64], xdot: &mut [f64]) -> Result<()> {
         let n = self.model.nv();
+        // computed torque on the shared M and b0 with diagonal gains, no integrator: one pass
+        if let (Law::ComputedTorque { kp, kd, .. }, Some((m, b0)), true) = (&self.law, c.terms, xdot.is_empty()) {
+            if kp.diag && kd.diag {
+                let w = &mut self.w;
+                by_dim!(n, computed_torque_shared(&self.model, &self.opts, c, m, b0, kp, kd, &mut w.e, &mut w.ed, &mut w.a, tau));
+                return Ok(());
+            }
+        }
         // tracking errors e = q_d - q, e_dot = qd_d - qd
         let (e, ed) = (&mut self.w.e[..n], &mut self.w.ed[..n]);
         for i in 0..n {

@@ -48,11 +48,20 @@ impl SharedTerms {
 
     /// the plant: M qdd = tau_p - b0 - friction (its own when `friction`); false when M is not
     /// positive definite (the caller's forward dynamics then reports it)
-    pub fn plant_qdd(&mut self, model: &Model, qd: &[f64], tau_p: &[f64], friction_on: bool, qdd: &mut [f64]) -> bool {
-        let n = self.b0.len();
-        for i in 0..n {
-            let f = if friction_on { friction(&model.joints[i], qd[i]) } else { 0.0 };
-            qdd[i] = tau_p[i] - self.b0[i] - f;
+    /// (n = N when N > 0)
+    #[inline(always)]
+    pub fn plant_qdd<const N: usize>(&mut self, model: &Model, qd: &[f64], tau_p: &[f64], friction_on: bool, qdd: &mut [f64]) -> bool {
+        let n = dim::<N>(self.b0.len());
+        let (b0, tau_p, qdd) = (&self.b0[..n], &tau_p[..n], &mut qdd[..n]);
+        if friction_on {
+            for i in 0..n {
+                qdd[i] = tau_p[i] - b0[i] - friction(&model.joints[i], qd[i]);
+            }
+        } else {
+            // (x - 0 is x: the friction-free rows as the friction rows with f = 0)
+            for i in 0..n {
+                qdd[i] = tau_p[i] - b0[i];
+            }
         }
         solve(&mut self.m, n, qdd)
     }
@@ -66,7 +75,7 @@ pub fn law_torque(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &
 
 /// `law_torque` with n = N when N > 0
 #[inline(always)]
-fn law_torque_n<const N: usize>(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &[f64], a: &[f64], tau: &mut [f64]) {
+pub(super) fn law_torque_n<const N: usize>(model: &Model, opts: &DynOptions, m: &[f64], b0: &[f64], qd: &[f64], a: &[f64], tau: &mut [f64]) {
     let n = dim::<N>(b0.len());
     let (m, a) = (&m[..n * n], &a[..n]);
     for i in 0..n {

@@ -263,7 +263,7 @@ impl<const N: usize, C: Controller + ?Sized> Loop<'_, N, C> {
         }
         // the shared M and b0 (a singular M falls through to the forward dynamics' error)
         if let Some(sh) = &mut self.shared {
-            if sh.plant_qdd(self.plant, qd, &self.tau_p, self.s.opts.friction, qdd) {
+            if sh.plant_qdd::<N>(self.plant, qd, &self.tau_p, self.s.opts.friction, qdd) {
                 return Ok(());
             }
         }
