@@ -449,12 +449,8 @@ fn step<const N: usize, C: Controller + ?Sized>(lp: &mut Loop<'_, N, C>, method:
             }
             for st in 1..4 {
                 let a = C[st] * h;
-                // z_q first: it waits on no solve (kq is the last stage's z_v), so the next
-                // stage's M(z_q) can start while the last stage's qdd is still being solved
                 for i in 0..n {
                     zq[i] = q[i] + a * kq[(st - 1) * n + i];
-                }
-                for i in 0..n {
                     zv[i] = qd[i] + a * kv[(st - 1) * n + i];
                     kq[st * n + i] = zv[i];
                 }

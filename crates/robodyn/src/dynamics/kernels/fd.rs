@@ -45,12 +45,9 @@ pub(crate) fn chain_terms<const N: usize, const F: bool>(
     model: &Model, chain: &RzChain, sin: &[f64], cos: &[f64], qd: &[f64], opts: &DynOptions, bias: &mut [f64], mass: &mut [f64],
 ) {
     let links = &chain.links[..dim::<N>(chain.links.len())];
-    // M first: it needs q only, so that a loop whose qd waits on the last solve (RK4 stages)
-    // can start it while that solve's divisions finish (out-of-order); the results do not depend
-    // on the order
+    rnea_single::<F, true, false>(model, links, sin, cos, qd, &[], opts, bias);
     let armature = opts.armature;
     crba_k::<F>(links, sin, cos, |i| if armature { model.joints[i].armature() } else { 0.0 }, mass);
-    rnea_single::<F, true, false>(model, links, sin, cos, qd, &[], opts, bias);
 }
 
 /// M x = r in place: the factorisation M = L D L^T (L unit lower triangular, D diagonal; the
