@@ -22,12 +22,15 @@ machine may be shared). Run: python benches/bench_control.py [--quick] [--batch-
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import time
 
-import numpy as np
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # see bench_urdf.py: idle BLAS threads spin
 
-import robodyn as rd
+import numpy as np  # noqa: E402
+
+import robodyn as rd  # noqa: E402
 from _common import header  # noqa: E402  (CPU, SIMD level, load: every benchmark's first line)
 
 T_FINAL, DT, KP, KD, AMP, W = 10.0, 1e-3, 100.0, 20.0, 0.3, 2.0
