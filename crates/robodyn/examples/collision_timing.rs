@@ -64,7 +64,7 @@ fn main() {
     for (a, xa, b, xb) in &deep {
         sum += pair_distance(a, xa, b, xb).unwrap().distance;
     }
-    println!("{} penetrating pairs (EPA): {:.3} us per pair", deep.len(), t.elapsed().as_secs_f64() * 1e6 / deep.len().max(1) as f64);
+    println!("{} penetrating pairs (EPA): {:.3} us per pair (checksum {sum:.3})", deep.len(), t.elapsed().as_secs_f64() * 1e6 / deep.len().max(1) as f64);
     for (what, pick) in [("cylinder pairs (pair_distance)", 0usize), ("sphere pairs", 1)] {
         let s = Shape::sphere(0.08).unwrap();
         let t = Instant::now();
