@@ -232,8 +232,8 @@ class TimeOptimalTrajectory(Trajectory):
     @property
     def mvc(self):
         """the maximum velocity curve on the grid ``s``: the largest s_dot^2 [1/s^2] the limits at each
-        s allow on their own (1e10 where none bounds it); computed when first asked for (one more
-        LP per gridpoint, left out of the parameterisation itself)"""
+        s allow on their own (1e10 where none bounds it); computed when first asked for, by running
+        the parameterisation once more with it (the first run leaves it out)"""
         sol = self.solution
         if not len(sol["mvc"]) and self._resolve is not None:
             sol["mvc"] = self._resolve()["mvc"]
