@@ -36,61 +36,31 @@ fn wrench_row(w: &Option<Rows<'_>>, k: usize) -> Option<[f64; 6]> {
     })
 }
 
-/// four rows of a batch at once through `rnea_batch::inverse_dynamics4`, the rest one by one
-#[allow(clippy::too_many_arguments)]
-fn rnea_rows_by4(model: &Model, data: &mut Data, base: usize, q: &Rows<'_>, qd: &Rows<'_>, qdd: &Rows<'_>, opts: &DynOptions, o: &mut [f64]) {
-    let n = model.nv();
-    let m = o.len() / n;
-    let mut k = 0;
-    while k + 4 <= m {
-        let r = base + k;
-        let (o01, o23) = o[k * n..(k + 4) * n].split_at_mut(2 * n);
-        let (o0, o1) = o01.split_at_mut(n);
-        let (o2, o3) = o23.split_at_mut(n);
-        robodyn::dynamics::rnea_batch::inverse_dynamics4(
-            model,
-            data,
-            [q.row(r), q.row(r + 1), q.row(r + 2), q.row(r + 3)],
-            [qd.row(r), qd.row(r + 1), qd.row(r + 2), qd.row(r + 3)],
-            [qdd.row(r), qdd.row(r + 1), qdd.row(r + 2), qdd.row(r + 3)],
-            opts,
-            [o0, o1, o2, o3],
-        );
-        k += 4;
-    }
-    for k in k..m {
-        inverse_dynamics(model, data, q.row(base + k), qd.row(base + k), qdd.row(base + k), opts, None, &mut o[k * n..(k + 1) * n]);
-    }
-}
-
-/// batched inverse dynamics without a tool wrench, in parallel with the GIL released: chains of
-/// revolute-z joints take `kernels::rnea_rows::inverse_dynamics_rows` (8 states per AVX-512 register, 4 per
-/// AVX2 register), other robots `rnea_batch::inverse_dynamics4` four rows at a time;
-/// `vel` / `acc` false: qd / qdd are zero
+/// batched inverse dynamics without a tool wrench (`rnea_batch::inverse_dynamics_batch`: the
+/// chain kernel or four states per lane RNEA), in parallel with the GIL released; a small batch
+/// runs on this thread (waking the pool would cost more than the work); `vel` / `acc` false:
+/// qd / qdd are zero
 #[allow(clippy::too_many_arguments)]
 fn rnea_batch(py: Python<'_>, model: &ModelRef, rows: usize, q: &Rows<'_>, qd: &Rows<'_>, qdd: &Rows<'_>, opts: &DynOptions, vel: bool, acc: bool, out: &mut [f64]) -> PyResult<()> {
+    use robodyn::dynamics::rnea_batch::{inverse_dynamics_batch, States};
     let n = model.nv();
-    if let Some(chain) = model.rz_chain() {
-        let block = |r0: usize, o: &mut [f64]| {
-            let m = o.len() / n;
-            let (qs, _) = q.rows_from(r0, m);
-            let (qdv, qds) = qd.rows_from(r0, m);
-            let (qddv, qdds) = qdd.rows_from(r0, m);
-            robodyn::dynamics::kernels::rnea_rows::inverse_dynamics_rows(model, chain, qs, qdv, qds, qddv, qdds, vel, acc, opts, o);
-        };
-        if rows <= 1024 {
-            // a small batch: on this thread (waking the pool would cost more than the work)
-            block(0, out);
-            return Ok(());
-        }
-        let chunk = chunk_rows(rows, 64, 8192, 8);
-        return convert::interruptible(py, |stop| out.par_chunks_mut(n * chunk).enumerate().for_each(|(c, o)| if !convert::stopped(stop) { block(c * chunk, o) })).inspect_err(|_| convert::spoil(out));
+    let block = |data: &mut Data, r0: usize, o: &mut [f64]| {
+        let m = o.len() / n;
+        let x = States { q: q.rows_from(r0, m).0, qd: vel.then(|| qd.rows_from(r0, m)), qdd: acc.then(|| qdd.rows_from(r0, m)) };
+        inverse_dynamics_batch(model, data, x, opts, o);
+    };
+    // rows one thread does before the pool pays off, and rows per parallel chunk (the chain
+    // kernel is about 4x cheaper a row)
+    let (small, chunk) = match model.rz_chain() {
+        Some(_) => (1024, chunk_rows(rows, 64, 8192, 8)),
+        None => (64, chunk_rows(rows, 16, 4096, 4)),
+    };
+    if rows <= small {
+        block(&mut model.data(), 0, out);
+        return Ok(());
     }
-    let chunk = chunk_rows(rows, 16, 4096, 4);
-    convert::interruptible(py, |stop| {
-        out.par_chunks_mut(n * chunk).enumerate().for_each_init(|| model.data(), |data, (c, o)| if !convert::stopped(stop) { rnea_rows_by4(model, data, c * chunk, q, qd, qdd, opts, o) })
-    })
-    .inspect_err(|_| convert::spoil(out))
+    convert::interruptible(py, |stop| out.par_chunks_mut(n * chunk).enumerate().for_each_init(|| model.data(), |data, (c, o)| if !convert::stopped(stop) { block(data, c * chunk, o) }))
+        .inspect_err(|_| convert::spoil(out))
 }
 
 /// an (n, n) matrix function of (q, qd) for one state or a batch: `f(model, data, q, qd, out)`

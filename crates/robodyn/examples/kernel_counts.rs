@@ -37,17 +37,9 @@ fn arm(name: &str, rows: &[(f64, f64, f64)], conv: Convention, prismatic: Option
 
 /// batched inverse dynamics of the rows of `qs` (qd = qdd = q) the way the bindings run it
 fn rnea_rows(model: &Model, data: &mut Data, qs: &[f64], opts: &DynOptions, out: &mut [f64]) {
+    use robodyn::dynamics::rnea_batch::{inverse_dynamics_batch, States};
     let n = model.nv();
-    if let Some(chain) = model.rz_chain() {
-        return robodyn::dynamics::kernels::rnea_rows::inverse_dynamics_rows(model, chain, qs, qs, n, qs, n, true, true, opts, out);
-    }
-    for (qb, ob) in qs.chunks_exact(4 * n).zip(out.chunks_exact_mut(4 * n)) {
-        let r = |k: usize| &qb[k * n..(k + 1) * n];
-        let (o01, o23) = ob.split_at_mut(2 * n);
-        let (o0, o1) = o01.split_at_mut(n);
-        let (o2, o3) = o23.split_at_mut(n);
-        robodyn::dynamics::rnea_batch::inverse_dynamics4(model, data, [r(0), r(1), r(2), r(3)], [r(0), r(1), r(2), r(3)], [r(0), r(1), r(2), r(3)], opts, [o0, o1, o2, o3]);
-    }
+    inverse_dynamics_batch(model, data, States { q: qs, qd: Some((qs, n)), qdd: Some((qs, n)) }, opts, out);
 }
 
 fn main() {

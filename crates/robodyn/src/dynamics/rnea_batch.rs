@@ -37,6 +37,76 @@ pub fn inverse_dynamics4(model: &Model, data: &mut Data, q: [&[f64]; 4], qd: [&[
     rnea4(model, data, q, qd, qdd, opts, tau)
 }
 
+/// One batch of states for `inverse_dynamics_batch`: `q` rows (m, n); `qd` and `qdd` as
+/// (values, stride), stride n giving one row per state and stride 0 one row for every state;
+/// `None`: zero (not read)
+#[derive(Clone, Copy, Debug)]
+pub struct States<'a> {
+    /// joint coordinates, rows (m, n)
+    pub q: &'a [f64],
+    /// joint velocities (values, stride), or zero
+    pub qd: Option<(&'a [f64], usize)>,
+    /// joint accelerations (values, stride), or zero
+    pub qdd: Option<(&'a [f64], usize)>,
+}
+
+/// Inverse dynamics of a batch of states without a tool wrench into `tau` (m, n): a revolute-z
+/// chain through the rows kernel (`kernels::rnea_rows`, 4 states per AVX2 register, 8 per
+/// AVX-512 register), any other robot through `inverse_dynamics4` four states at a time and
+/// the last m mod 4 one by one. Every batched caller (bindings, TOPP-RA) goes through here.
+///
+/// ```
+/// use robodyn::{model::dh::{DhLink, Convention, model_from_dh}, Data, math::{Se3, Vec3}};
+/// use robodyn::dynamics::{options::DynOptions, rnea::inverse_dynamics, rnea_batch::{inverse_dynamics_batch, States}};
+/// // an RP arm (not a revolute-z chain): five states, four through the lane RNEA, one alone
+/// let links: Vec<DhLink> = [DhLink::revolute(0.4, 1.2, 0.1, 0.0), DhLink::prismatic(0.2, 0.0, 0.3, 0.0)]
+///     .into_iter().map(|mut l| { l.mass = 1.5; l.com = Vec3::new(-0.1, 0.0, 0.05); l }).collect();
+/// let model = model_from_dh("RP", &links, Convention::Standard, Se3::identity(), Se3::identity()).unwrap();
+/// let mut data = Data::new(&model);
+/// let q: Vec<f64> = (0..5 * 2).map(|k| 0.1 * k as f64).collect();
+/// let qd = [0.5, -0.2];
+/// let opts = DynOptions::new(&model);
+/// let mut tau = vec![0.0; 5 * 2];
+/// inverse_dynamics_batch(&model, &mut data, States { q: &q, qd: Some((&qd, 0)), qdd: None }, &opts, &mut tau);
+/// let mut one = [0.0; 2];
+/// inverse_dynamics(&model, &mut data, &q[8..], &qd, &[0.0, 0.0], &opts, None, &mut one);
+/// assert!(tau[8..].iter().zip(&one).all(|(a, b)| (a - b).abs() < 1e-12));
+/// ```
+pub fn inverse_dynamics_batch<'a>(model: &Model, data: &mut Data, x: States<'a>, opts: &DynOptions, tau: &mut [f64]) {
+    let n = model.nv();
+    // a revolute-z chain: the rows kernel (qd / qdd flags say which are zero)
+    if let Some(chain) = &model.derived.rz {
+        let (qd, qd_stride) = x.qd.unwrap_or((x.q, 0));
+        let (qdd, qdd_stride) = x.qdd.unwrap_or((x.q, 0));
+        crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows(model, chain, x.q, qd, qd_stride, qdd, qdd_stride, x.qd.is_some(), x.qdd.is_some(), opts, tau);
+        return;
+    }
+    // any other robot: four states per call of the lane RNEA, then one by one
+    let zero = std::mem::take(&mut data.scratch.zero);
+    let m = tau.len() / n;
+    let rows = |v: Option<(&'a [f64], usize)>, k: usize| row_of(v, &zero, k, n);
+    let mut k = 0;
+    for t in tau.chunks_exact_mut(4 * n) {
+        let (t01, t23) = t.split_at_mut(2 * n);
+        let (t0, t1) = t01.split_at_mut(n);
+        let (t2, t3) = t23.split_at_mut(n);
+        let q = [0, 1, 2, 3].map(|i| &x.q[(k + i) * n..(k + i + 1) * n]);
+        let (qd, qdd) = ([0, 1, 2, 3].map(|i| rows(x.qd, k + i)), [0, 1, 2, 3].map(|i| rows(x.qdd, k + i)));
+        inverse_dynamics4(model, data, q, qd, qdd, opts, [t0, t1, t2, t3]);
+        k += 4;
+    }
+    for (k, t) in (k..m).zip(tau[k * n..].chunks_exact_mut(n)) {
+        crate::dynamics::rnea::inverse_dynamics(model, data, &x.q[k * n..(k + 1) * n], rows(x.qd, k), rows(x.qdd, k), opts, None, t);
+    }
+    data.scratch.zero = zero;
+}
+
+/// row k (length n) of a batch input with a stride, or `zero` where the input is zero
+#[inline(always)]
+fn row_of<'a>(v: Option<(&'a [f64], usize)>, zero: &'a [f64], k: usize, n: usize) -> &'a [f64] {
+    v.map_or(zero, |(v, s)| &v[k * s..k * s + n])
+}
+
 crate::simd::dispatch! {
     /// `rnea4_body` compiled for AVX2 (the 4-lane kernel gains nothing from AVX-512)
     fn rnea4(model: &Model, data: &mut Data, q: [&[f64]; 4], qd: [&[f64]; 4], qdd: [&[f64]; 4], opts: &DynOptions, tau: [&mut [f64]; 4]) = rnea4_body, max = crate::simd::Level::Avx2

@@ -83,6 +83,8 @@ pub(crate) struct Scratch {
     pub sin_q: Vec<f64>,
     /// cos of every joint coordinate (n rounded up to 4)
     pub cos_q: Vec<f64>,
+    /// n zeros, never written: the zero qd / qdd rows of `rnea_batch::inverse_dynamics_batch`
+    pub zero: Vec<f64>,
 }
 
 /// every work buffer of one model (one per thread: the model itself is shared read-only)
@@ -153,6 +155,7 @@ impl Data {
                 lanes: vec![BodyLanes::default(); n],
                 sin_q: vec![0.0; n.div_ceil(4) * 4],
                 cos_q: vec![0.0; n.div_ceil(4) * 4],
+                zero: vec![0.0; n],
             },
         }
     }

@@ -222,30 +222,16 @@ fn check_bounds(what: &str, b: &Bounds, n: usize, straddle_zero: bool) -> Result
 
 /// the torque coefficients of every gridpoint, rows (N+1, n) of q, q', q'': c = g(q) =
 /// RNEA(q, 0, 0), a = M q' = RNEA_0(q, 0, q'), b = M q'' + C(q, q') q' = RNEA_0(q, q', q'')
-/// (RNEA_0 without gravity; armature in a and b, friction apart). A revolute-z chain runs the
-/// batched kernel (`kernels::rnea_rows`, 4 gridpoints per AVX2 register), other robots one
-/// gridpoint at a time.
-#[allow(clippy::too_many_arguments)]
+/// (RNEA_0 without gravity; armature in a and b, friction apart), each one batched RNEA over
+/// the whole grid (`rnea_batch::inverse_dynamics_batch`: 4 gridpoints per AVX2 register)
 pub(super) fn torque_coeffs(rb: &mut Robot, q: &[f64], dq: &[f64], ddq: &[f64], ta: &mut [f64], tb: &mut [f64], tc: &mut [f64]) {
-    let model = rb.model;
-    let n = model.nv();
+    use crate::dynamics::rnea_batch::{inverse_dynamics_batch, States};
+    let (model, n) = (rb.model, rb.model.nv());
     let weight = DynOptions { friction: false, armature: false, ..rb.opts };
     let inertial = DynOptions { friction: false, gravity: Vec3::zeros(), ..rb.opts };
-    if let Some(chain) = &model.derived.rz {
-        use crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows;
-        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, false, &weight, tc);
-        inverse_dynamics_rows(model, chain, q, dq, n, dq, n, false, true, &inertial, ta);
-        inverse_dynamics_rows(model, chain, q, dq, n, ddq, n, true, true, &inertial, tb);
-        return;
-    }
-    let zero = vec![0.0; n];
-    for i in 0..q.len() / n {
-        let r = i * n..(i + 1) * n;
-        let (qi, dqi) = (&q[r.clone()], &dq[r.clone()]);
-        inverse_dynamics(model, rb.data, qi, &zero, &zero, &weight, None, &mut tc[r.clone()]);
-        inverse_dynamics(model, rb.data, qi, &zero, dqi, &inertial, None, &mut ta[r.clone()]);
-        inverse_dynamics(model, rb.data, qi, dqi, &ddq[r.clone()], &inertial, None, &mut tb[r]);
-    }
+    inverse_dynamics_batch(model, rb.data, States { q, qd: None, qdd: None }, &weight, tc);
+    inverse_dynamics_batch(model, rb.data, States { q, qd: None, qdd: Some((dq, n)) }, &inertial, ta);
+    inverse_dynamics_batch(model, rb.data, States { q, qd: Some((dq, n)), qdd: Some((ddq, n)) }, &inertial, tb);
 }
 
 /// q, q', q'' and the torque and tool-speed coefficients at every gridpoint
@@ -643,22 +629,20 @@ fn sample_interval(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>
 }
 
 /// the true torques (friction included, as `rb.opts` says) of the first `rows` samples of `wk`:
-/// the batched chain kernel where the robot is a revolute-z chain (`batched`), else one RNEA per
-/// sample; their relative excess into the torque columns of `wk.vals`
+/// one batched RNEA over the samples (`batched`), else one RNEA per sample (the reference the
+/// tests compare with); their relative excess into the torque columns of `wk.vals`
 fn sample_torques(rb: &mut Robot, t: &Bounds, lim: &Limits, rows: usize, batched: bool, wk: &mut CheckWork) {
     let model = rb.model;
     let n = model.nv();
     let rn = 0..rows * n;
-    match (&model.derived.rz, batched) {
-        (Some(chain), true) => {
-            use crate::dynamics::kernels::rnea_rows::inverse_dynamics_rows;
-            inverse_dynamics_rows(model, chain, &wk.q[rn.clone()], &wk.qd[rn.clone()], n, &wk.qdd[rn.clone()], n, true, true, &rb.opts, &mut wk.tau[rn]);
-        }
-        _ => {
-            for r in 0..rows {
-                let rn = r * n..(r + 1) * n;
-                inverse_dynamics(model, rb.data, &wk.q[rn.clone()], &wk.qd[rn.clone()], &wk.qdd[rn.clone()], &rb.opts, None, &mut wk.tau[rn]);
-            }
+    if batched {
+        use crate::dynamics::rnea_batch::{inverse_dynamics_batch, States};
+        let x = States { q: &wk.q[rn.clone()], qd: Some((&wk.qd[rn.clone()], n)), qdd: Some((&wk.qdd[rn.clone()], n)) };
+        inverse_dynamics_batch(model, rb.data, x, &rb.opts, &mut wk.tau[rn]);
+    } else {
+        for r in 0..rows {
+            let rn = r * n..(r + 1) * n;
+            inverse_dynamics(model, rb.data, &wk.q[rn.clone()], &wk.qd[rn.clone()], &wk.qdd[rn.clone()], &rb.opts, None, &mut wk.tau[rn]);
         }
     }
     let w = check_width(n, lim);
@@ -676,7 +660,7 @@ fn rel_excess(v: f64, lo: f64, hi: f64) -> f64 {
 /// dense check: the largest relative excess of any limit on every interval i (x_i, u_i of the
 /// solution) at m = `wk.m` interior points and both ends (each limit's peak between the points by
 /// parabolic interpolation) into `excess` (N,); the samples of `CHECK_CHUNK` intervals at a time,
-/// their torques batched through the chain kernel where `batched` and the robot is a chain
+/// their torques batched (`rnea_batch::inverse_dynamics_batch`) where `batched`
 #[allow(clippy::too_many_arguments)]
 pub(super) fn dense_check(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], x: &[f64], u: &[f64], batched: bool, wk: &mut CheckWork, excess: &mut [f64]) {
     let n = path.n;
@@ -807,12 +791,10 @@ fn solve_round(p: &Problem, st: &mut Stage, opts: &Options, x0: &mut Option<Vec<
 /// assert!((sol.duration() - 1.5).abs() < 2e-3);
 /// ```
 pub fn time_optimal(path: &CubicPath, robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options) -> Result<Solution> {
-    let batched = robot.as_ref().is_some_and(|rb| rb.model.derived.rz.is_some());
-    time_optimal_with(path, robot, lim, grid, opts, batched)
+    time_optimal_with(path, robot, lim, grid, opts, true)
 }
 
-/// `time_optimal` with the dense check's torques batched through the chain kernel (`batched`,
-/// a chain robot only) or one RNEA per sample
+/// `time_optimal` with the dense check's torques batched (`batched`) or one RNEA per sample
 pub(super) fn time_optimal_with(path: &CubicPath, mut robot: Option<&mut Robot>, lim: &Limits, grid: &[f64], opts: &Options, batched: bool) -> Result<Solution> {
     let n = path.n;
     check_grid(path, grid)?;
