@@ -82,3 +82,26 @@ def test_the_viewer_and_the_cli_read_them():
     lim = Program("puma", vmax=0.7).fastest_limits(puma)
     assert lim["vlim"].tolist() == [0.7] * 6 and "tau_limits" not in lim
     assert _model_vmax(puma) is None and _model_vmax(_dh_arm()) is None   # one joint without a limit
+
+
+def test_masses_are_the_bodies_and_a_copy():
+    # a DH arm's link masses; a URDF's child-link masses (the UR5's, read from its file)
+    arm = _dh_arm()
+    assert arm.masses.tolist() == [2.0, 1.0, 0.5]
+    m = arm.masses
+    m[:] = 0.0                                   # a copy: the robot keeps its masses
+    assert arm.masses.tolist() == [2.0, 1.0, 0.5]
+    if UR5 is None:
+        pytest.fail("example-robot-data is not installed (it is in the test extra): no UR5 URDF")
+    ur5 = rd.Robot.from_urdf(str(UR5))
+    root = ET.parse(UR5).getroot()
+    child = {j.get("name"): j.find("child").get("link") for j in root.findall("joint")}
+    mass = {l.get("name"): float(l.find("inertial/mass").get("value")) for l in root.findall("link") if l.find("inertial") is not None}
+    want = [mass[child[nm]] for nm in ur5.joint_names]
+    # the wrist-3 body also carries the links welded to it (ee_link, tool0: massless in this file)
+    assert np.allclose(ur5.masses, want, rtol=0, atol=1e-12), (ur5.masses, want)
+    assert ur5.masses.sum() + ur5.root_inertial[0] == pytest.approx(sum(mass.values()), abs=1e-12)
+    # the viewer's fastest profile keeps torque limits only for a model with masses
+    assert "tau_limits" in Program("ur5").fastest_limits(ur5)
+    massless = rd.Robot.from_dh([rd.DHLink(a=0.5, vmax=2.0, taumax=40.0)])
+    assert massless.masses.tolist() == [0.0] and "tau_limits" not in Program("x").fastest_limits(massless)

@@ -434,6 +434,18 @@ class Robot(_core.Model, RobotDynamicsMixin, RobotIKMixin, RobotManipulabilityMi
         return np.array(self._desc["taumax"], dtype=float)
 
     @property
+    def masses(self) -> np.ndarray:
+        """The moving bodies' masses, shape (n,) [kg]: body i is what joint q(i+1) moves before
+        the next joint (a URDF's links welded together); zero for a DH link given no mass. The
+        root link is apart (:attr:`root_inertial`). A read-only copy, as :attr:`vmax`.
+
+        >>> import robodyn as rd
+        >>> rd.models.puma560().masses             # the Toolbox's Puma 560, kg
+        array([ 0.  , 17.4 ,  4.8 ,  0.82,  0.34,  0.09])
+        """
+        return np.array(self._desc["mass"], dtype=float)
+
+    @property
     def root_inertial(self) -> tuple:
         """The root link, fixed to the base: (mass [kg], COM (3,) [m], inertia about the COM
         (3, 3) [kg m^2]) in the base frame. A URDF's root link (with the links welded to it); zero

@@ -270,7 +270,7 @@ class Program:
         lim = {"vlim": np.where(np.isfinite(v) & (v > 0), v, self.vmax),
                "alim": np.broadcast_to(np.asarray(self.amax, dtype=float), (n,)).copy()}
         tau = robot.taumax
-        has_dynamics = np.any(np.asarray(robot._desc["mass"], dtype=float) > 0)
+        has_dynamics = bool(np.any(robot.masses > 0))
         if has_dynamics and np.all(np.isfinite(tau)) and np.all(tau > 0):
             lim["tau_limits"] = tau
         return lim
