@@ -28,7 +28,7 @@ import numpy as np
 
 from ..errors import ModelError, NonFiniteError, RangeError, UnknownNameError
 from ..robot.links import DHLink, _inertia_matrix
-from ..robot.editing import _root_of
+from ..robot.editing import _has_root_link, _root_of
 from ..spatial import check_transform
 
 __all__ = ["RobotIOMixin", "rpy_of", "FILE_FORMAT"]
@@ -434,7 +434,7 @@ class RobotIOMixin:
                     line("xyz", [float(x) + 0.0 for x in T[:3, 3]]), line("rpy", [ang(a) for a in rpy_of(T[:3, :3])])]
         # the root link (fixed to frame 0), when it has mass
         m, c, I = _root_of(d)
-        if m or np.any(c) or np.any(I):
+        if _has_root_link(m, c, I):
             out += ["", f"[root_link]{'':<29} # fixed to frame 0: moves only with a robot that carries this one",
                     line("mass", m, "kg"), line("com", [float(x) + 0.0 for x in c], "m, centre of mass in frame 0"),
                     line("inertia", [float(x) + 0.0 for x in (I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[1, 2], I[0, 2])],

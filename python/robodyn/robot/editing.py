@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import ModelError, RangeError, ShapeError, check_number, as_floats
 from ..spatial import check_transform
-from .joints import _merge_inertia
+from .joints import _has_root_link, _merge_inertia
 from .links import _coulomb_of_desc
 
 #: a payload's mass [kg]: 0, or between these (a lighter one makes the inertia denormal)
@@ -28,9 +28,9 @@ def _root_of(d):
 
 def _install_root(core, d) -> None:
     """Give ``core`` (a new core model) the root link of the description ``d``."""
-    m, c, I = _root_of(d)
-    if m or np.any(c) or np.any(I):
-        core._set_root_inertia(m, c, I)
+    root = _root_of(d)
+    if _has_root_link(*root):
+        core._set_root_inertia(*root)
 
 
 def _core_from_desc(d):
@@ -225,7 +225,7 @@ class RobotEditingMixin:
                 "gear_ratio", "friction_offset", "vmax", "taumax")}
         # other's root link (fixed to its base, base frame) now rides on body b1 (its body frame)
         m2, c2, I2 = _root_of(d2)
-        if m2 or np.any(I2):
+        if _has_root_link(m2, c2, I2):
             R, p = flange[:3, :3], flange[:3, 3]
             cat["mass"][b1], cat["com"][b1], cat["inertia"][b1] = _merge_inertia(
                 float(cat["mass"][b1]), cat["com"][b1], cat["inertia"][b1], m2, R @ c2 + p, R @ I2 @ R.T)

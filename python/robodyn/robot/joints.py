@@ -61,6 +61,12 @@ class JointSpec:
     coulomb: float = 0.0
 
 
+def _has_root_link(m, c, I) -> bool:
+    """Whether a root link (mass [kg], COM (3,) [m], inertia (3, 3) [kg m^2]) holds anything: the
+    test for carrying it into a core model, a file or the body that carries the robot."""
+    return bool(m) or bool(np.any(c)) or bool(np.any(I))
+
+
 def _merge_inertia(m1, c1, I1, m2, c2, I2):
     """Mass, COM and inertia about the COM of two rigid bodies given in one frame (parallel axes)."""
     m = m1 + m2
@@ -171,6 +177,6 @@ def build_from_joints(cls, joints, base=None, tool=None, name="robot", configs=N
         com=np.array(coms), inertia=np.array(inertias), qlim=np.array([qlo, qhi]), viscous=np.array(visc),
         coulomb=np.array(coul), active=active, names=names, base=base, tool=tool_T, tool_body=tool_body,
     )
-    if root[0] or np.any(root[2]):
+    if _has_root_link(*root):
         core._set_root_inertia(*root)
     return cls(core, name=name, configs=configs)

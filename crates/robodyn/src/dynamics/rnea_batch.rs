@@ -214,3 +214,59 @@ fn rnea4_body<const W: usize, const F: bool>(model: &Model, data: &mut Data, q: 
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{inverse_dynamics_batch, States};
+    use crate::dynamics::{options::DynOptions, rnea::inverse_dynamics};
+    use crate::math::{Mat3, Se3, Vec3};
+    use crate::model::dh::{model_from_dh, Convention, DhLink};
+    use crate::model::data::Data;
+
+    /// a 4-link arm: revolute only (a revolute-z chain: the rows kernel) or with a prismatic
+    /// second joint (the lane RNEA), friction and armature on
+    fn arm(prismatic: bool) -> crate::Model {
+        let links: Vec<DhLink> = (0..4)
+            .map(|k| {
+                let mut l = if prismatic && k == 1 { DhLink::prismatic(0.1, 0.7, 0.2, 0.1) } else { DhLink::revolute(0.3, [1.2, -0.4, 0.0, 1.5][k], 0.05, 0.0) };
+                l.mass = 2.0 - 0.3 * k as f64;
+                l.com = Vec3::new(-0.1, 0.03 * k as f64, 0.02);
+                l.inertia = Mat3::from_diagonal(&Vec3::new(0.02, 0.03, 0.01));
+                (l.viscous, l.coulomb, l.motor_inertia, l.gear_ratio) = (0.3, 0.2, 0.01, 4.0);
+                l
+            })
+            .collect();
+        model_from_dh("arm", &links, Convention::Standard, Se3::identity(), Se3::identity()).unwrap()
+    }
+
+    /// every batch size 0..=9 (whole and partial groups of four), qd one row per state or one
+    /// row for all, qdd zero or given: each state's torques equal one RNEA's to 1e-12
+    #[test]
+    fn a_batch_equals_one_rnea_per_state() {
+        for prismatic in [false, true] {
+            let model = arm(prismatic);
+            assert_eq!(model.derived.rz.is_some(), !prismatic);
+            let (n, mut data) = (4, Data::new(&model));
+            let opts = DynOptions::new(&model);
+            assert!(opts.friction && opts.armature);
+            for m in 0..=9 {
+                let f = |k: usize, s: f64| (s * k as f64 + 0.3).sin();
+                let (q, qd, qdd): (Vec<f64>, Vec<f64>, Vec<f64>) = ((0..m * n).map(|k| f(k, 0.7)).collect(), (0..m * n).map(|k| f(k, 1.3)).collect(), (0..m * n).map(|k| f(k, 2.1)).collect());
+                let one_qd = [0.4, -0.3, 0.2, 0.9];
+                let cases: [(Option<(&[f64], usize)>, Option<(&[f64], usize)>); 3] = [(Some((&qd, n)), Some((&qdd, n))), (Some((&one_qd, 0)), None), (None, None)];
+                for (c, (xqd, xqdd)) in cases.into_iter().enumerate() {
+                    let mut tau = vec![f64::NAN; m * n];
+                    inverse_dynamics_batch(&model, &mut data, States { q: &q, qd: xqd, qdd: xqdd }, &opts, &mut tau);
+                    let (zero, mut one) = (vec![0.0; n], vec![0.0; n]);
+                    for k in 0..m {
+                        let (a, b) = (super::row_of(xqd, &zero, k, n), super::row_of(xqdd, &zero, k, n));
+                        inverse_dynamics(&model, &mut data, &q[k * n..(k + 1) * n], a, b, &opts, None, &mut one);
+                        let err = tau[k * n..(k + 1) * n].iter().zip(&one).fold(0.0f64, |e, (a, b)| e.max((a - b).abs()));
+                        assert!(err <= 1e-12, "prismatic {prismatic}, m {m}, case {c}, state {k}: {err:e}");
+                    }
+                }
+            }
+            assert!(data.scratch.zero.iter().all(|&z| z == 0.0) && data.scratch.zero.len() == n);
+        }
+    }
+}
