@@ -91,8 +91,10 @@ pub(crate) fn spd_solve<const N: usize, const F: bool>(l: &mut [f64], n: usize, 
         r[i] = t;
     }
     for i in (0..n).rev() {
+        // the terms from the last row up: x_{i+1}, found just before, enters last (one multiply-add
+        // on the chain from row to row instead of n - 1 - i)
         let mut t = r[i] * inv[i];
-        for k in i + 1..n {
+        for k in (i + 1..n).rev() {
             t = fnm::<f64, F>(l[k * n + i], r[k], t);
         }
         r[i] = t;
