@@ -202,3 +202,72 @@ fn sharing_needs_the_same_model_and_the_true_state() {
     let pd = Law::PdGravity { kp: Gain::scalar(50.0, 3), kd: Gain::scalar(10.0, 3), gravity: true };
     assert!(!shared_pair(pd, &arm3(), |_| {}).0.shared);
 }
+
+/// the terms the loop shares (M and b0 = C qd + g on the chain kernels, `shared.rs`) equal the
+/// general CRBA and RNEA (the same model without its chain constants) to 1e-12 on random states,
+/// with and without armature; models off the chain kernels (prismatic joints, a tree) share
+/// nothing. The closed loop on the shared terms follows the loop whose law runs its own RNEA.
+#[test]
+fn shared_terms_equal_the_general_crba_and_rnea() {
+    use crate::dynamics::{crba::mass_matrix, rnea::bias_torques};
+    use crate::tests::dynamics::{close, models, rvec};
+    use crate::tests::kinematics::Rng;
+    use super::shared::SharedTerms;
+    let (mut on, mut off) = (0, 0);
+    for (k, model) in models().into_iter().enumerate() {
+        let n = model.nv();
+        let mut rng = Rng::new(40 + k as u64);
+        for arm in [true, false] {
+            let opts = DynOptions { gravity: model.gravity, friction: false, armature: arm };
+            let sh = SharedTerms::new(&model, &opts, Some((&model, &opts)));
+            if model.rz_chain().is_none() {
+                assert!(sh.is_none(), "{}: shared terms off the chain kernels", model.name);
+                off += 1;
+                continue;
+            }
+            let mut sh = sh.expect("a revolute-z chain shares its terms");
+            on += 1;
+            let mut general = model.clone();
+            general.derived.rz = None;
+            let (mut d1, mut d2) = (Data::new(&model), Data::new(&general));
+            for _ in 0..8 {
+                let (q, qd) = (rvec(&mut rng, n, 3.0), rvec(&mut rng, n, 2.0));
+                sh.compute(&model, &mut d1, &q, &qd);
+                mass_matrix(&general, &mut d2, &q, arm);
+                let mut b = vec![0.0; n];
+                bias_torques(&general, &mut d2, &q, &qd, &opts, &mut b);
+                for i in 0..n {
+                    assert!(close(sh.b0[i], b[i], 1e-12), "{} {n}: b0 {i}: {} vs {}", model.name, sh.b0[i], b[i]);
+                    for j in 0..n {
+                        assert!(close(sh.m[i * n + j], d2.mass[(i, j)], 1e-12), "{} {n}: M {i} {j}", model.name);
+                    }
+                }
+            }
+        }
+        // 0.3 s of computed torque, sharing and not (rigid model, the same reference)
+        let opts = DynOptions::rigid(&model);
+        let reference = Reference::setpoint(&vec![0.2; n]);
+        let law = || Law::ComputedTorque { kp: Gain::scalar(100.0, n), kd: Gain::scalar(20.0, n), ki: Gain::scalar(0.0, n) };
+        let mut outs = Vec::new();
+        for share in [true, false] {
+            let mut s = SimSetup::new(&model, 1e-3, 300);
+            s.opts = opts;
+            s.share = share;
+            let mut ctrl = BuiltIn::new(model.clone(), opts, law()).unwrap();
+            let (mut d, mut out) = (Data::new(&model), SimOutput::default());
+            simulate(&model, &mut d, &mut ctrl, &reference, &s, &vec![0.0; n], &vec![0.0; n], &mut out).unwrap();
+            assert_eq!(out.shared, share && model.rz_chain().is_some(), "{}", model.name);
+            outs.push(out);
+        }
+        // e(t) = e0 (1 + 10 t) exp(-10 t) on both
+        let t = 0.3;
+        let e = 0.2 * (1.0 + 10.0 * t) * (-10.0f64 * t).exp();
+        for o in &outs {
+            for i in 0..n {
+                assert!((o.q_ref[300 * n + i] - o.q[300 * n + i] - e).abs() < 1e-8, "{}: joint {i}", model.name);
+            }
+        }
+        assert!(outs[0].q.iter().zip(&outs[1].q).all(|(a, b)| (a - b).abs() < 1e-10), "{}: shared vs own RNEA", model.name);
+    }
+    assert!(on >= 4 && off >= 4, "{on} chain and {off} other models");
+}
