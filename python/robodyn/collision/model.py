@@ -27,20 +27,38 @@ class DroppedPair:
     reason: str
 
 
-@dataclass
 class DistanceResult:
     """Per pair (last axis P): signed ``distance`` [m] (negative: penetration depth), witness
     points ``point_a`` / ``point_b`` (world frame, (..., P, 3)), unit ``normal`` from A to B and
-    the pairs' object names ``pairs`` [(a, b)]. A batch (N, n) gives (N, P) arrays."""
-    distance: np.ndarray
-    point_a: np.ndarray
-    point_b: np.ndarray
-    normal: np.ndarray
-    pairs: list
+    the pairs' object names ``pairs`` [(a, b)]. A batch (N, n) gives (N, P) arrays.
+
+    ``raw`` is the one (..., P, 10) array the core fills, [d, p_a, p_b, n] per pair; the four
+    fields are views of it, made when read (nothing is copied or built per call but this)."""
+    __slots__ = ("raw", "pairs")
+
+    def __init__(self, raw: np.ndarray, pairs):
+        self.raw = raw
+        self.pairs = pairs
 
     @classmethod
     def _from_raw(cls, raw: np.ndarray, pairs):
-        return cls(raw[..., 0], raw[..., 1:4], raw[..., 4:7], raw[..., 7:10], pairs)
+        return cls(raw, pairs)
+
+    @property
+    def distance(self) -> np.ndarray:
+        return self.raw[..., 0]
+
+    @property
+    def point_a(self) -> np.ndarray:
+        return self.raw[..., 1:4]
+
+    @property
+    def point_b(self) -> np.ndarray:
+        return self.raw[..., 4:7]
+
+    @property
+    def normal(self) -> np.ndarray:
+        return self.raw[..., 7:10]
 
     def __getitem__(self, key):
         return getattr(self, key)
