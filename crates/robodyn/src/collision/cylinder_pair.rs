@@ -3,7 +3,8 @@
 //! end face to rim), found by Newton's method on the features' angles, and accepted only on a
 //! certificate: the plane of their normal separates the cylinders up to `tol`, so the distance
 //! lies between that plane's gap and |p_b - p_a| (van den Bergen 2003, sect. 4.3.5, with the
-//! support maps in closed form). Uncertified pairs go on to GJK. Everything is in A's frame.
+//! support maps in closed form). Uncertified pairs go on to GJK. Everything is in one frame, the
+//! caller's (the world).
 use crate::math::{Mat3, Vec3};
 
 /// a rim: the circle of `radius` about `centre` in the plane of the unit vectors `e1`, `e2`
@@ -24,16 +25,16 @@ struct Side {
     half_length: f64,
 }
 
-/// a cylinder (radius, half length) at pose (r, p) in A's frame
+/// a cylinder (radius, half length) at pose (r, p) in the common frame
 #[derive(Clone, Copy, Debug)]
 pub struct Cylinder {
     /// [m]
     pub radius: f64,
     /// [m]
     pub half_length: f64,
-    /// its axes in A's frame
+    /// its axes in the common frame
     pub r: Mat3,
-    /// its centre in A's frame
+    /// its centre in the common frame
     pub p: Vec3,
 }
 
@@ -50,7 +51,7 @@ impl Cylinder {
         Side { centre: self.p, axis: self.r.column(2).into_owned(), radius: self.radius, half_length: self.half_length }
     }
 
-    /// the point farthest along `u` (A's frame)
+    /// the point farthest along `u`
     #[inline]
     fn support(&self, u: &Vec3) -> Vec3 {
         let l = self.r.tr_mul(u);
@@ -82,20 +83,26 @@ fn at(c: &Circle, cs: (f64, f64)) -> (Vec3, Vec3) {
     (c.centre + radial * c.radius, (c.e2 * cs.0 - c.e1 * cs.1) * c.radius)
 }
 
-/// turn (cos, sin) by the angle `d` (to first order, made unit again)
+/// turn (cos, sin) by the angle 2 atan(d / 2) = d - d^3 / 12 + ...: the rotation whose
+/// half-angle tangent is t = d / 2, cos = (1 - t^2) / (1 + t^2), sin = 2 t / (1 + t^2) (the
+/// rational parametrisation of the circle), so the pair stays unit with one division and no
+/// square root; a Newton step so shortened still converges quadratically, and a long one
+/// (far from the minimum) turns by less than pi
 #[inline]
 fn turn(cs: (f64, f64), d: f64) -> (f64, f64) {
-    let (c, s) = (cs.0 - cs.1 * d, cs.1 + cs.0 * d);
-    let l = (c * c + s * s).sqrt();
-    (c / l, s / l)
+    let t = 0.5 * d;
+    let k = 1.0 / (1.0 + t * t);
+    let (c, s) = ((1.0 - t * t) * k, 2.0 * t * k);
+    (cs.0 * c - cs.1 * s, cs.1 * c + cs.0 * s)
 }
 
 /// at most this many Newton steps (from the capsules' points 3-5 suffice)
 const NEWTON_STEPS: usize = 16;
 
 /// Newton stops after a step below this [rad]: convergence is quadratic, so the angles are then
-/// within about its square (the certificate decides in any case)
-const LAST_STEP: f64 = 1e-8;
+/// within about its square (1e-12 rad, 1e-13 m on a rim of 0.1 m; the certificate decides the
+/// distance in any case)
+const LAST_STEP: f64 = 1e-6;
 
 /// the closest points of two circles by Newton's method on their angles, from the points of
 /// each nearest the direction towards `ga` / `gb` (guesses of the other's point)
@@ -104,14 +111,15 @@ fn rim_rim(a: &Circle, b: &Circle, ga: &Vec3, gb: &Vec3) -> Option<(Vec3, Vec3)>
     for _ in 0..NEWTON_STEPS {
         let ((p, dp), (q, dq)) = (at(a, ua), at(b, ub));
         let w = p - q;
-        // f = |w|^2 / 2: gradient and Hessian in the two angles (p'' = -(p - centre))
+        // f = |w|^2 / 2: gradient and Hessian in the two angles (p'' = -(p - centre), |p'| = radius)
         let g = [w.dot(&dp), -w.dot(&dq)];
-        let h00 = dp.norm_squared() - w.dot(&(p - a.centre));
-        let h11 = dq.norm_squared() + w.dot(&(q - b.centre));
+        let h00 = a.radius * a.radius - w.dot(&(p - a.centre));
+        let h11 = b.radius * b.radius + w.dot(&(q - b.centre));
         let h01 = -dp.dot(&dq);
         let det = h00 * h11 - h01 * h01;
         let (da, db) = if h00 > 0.0 && det > 0.0 {
-            ((-g[0] * h11 + g[1] * h01) / det, (g[0] * h01 - g[1] * h00) / det)
+            let k = 1.0 / det;
+            ((g[1] * h01 - g[0] * h11) * k, (g[0] * h01 - g[1] * h00) * k)
         } else {
             // not convex here: a gradient step
             let k = w.norm();
@@ -169,7 +177,7 @@ fn face_rim(b: &Cylinder, sign: f64, a: &Circle) -> Option<(Vec3, Vec3)> {
     Some((p, foot))
 }
 
-/// the distance of two cylinders, A at the origin of its frame, with witness points (A's frame),
+/// the distance of two cylinders (poses in one frame) with witness points (in that frame),
 /// where a candidate of the features that the guesses (`ga` on A, `gb` on B: the capsules'
 /// closest points) point to is certified to `tol` [m] by a separating plane; None otherwise
 pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3)> {
@@ -203,8 +211,27 @@ pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64)
     }
     nearer(&mut best, face_rim(b, sb, &ra));
     nearer(&mut best, face_rim(a, sa, &rb).map(|(p, q)| (q, p)));
-    certified(a, b, best, tol)
+    if let Some(r) = certified(a, b, best, tol) {
+        return Some(r);
+    }
+    // a rim pair whose Newton ended on another local minimum of the circles' distance (they have
+    // up to four): again from the support points along the best candidate's normal, the points
+    // the separating-plane test found beyond that plane (a GJK step's new vertices)
+    for _ in 0..RESTARTS {
+        let (d, pa, pb) = best?;
+        let n = (pb - pa) / d;
+        let (ga, gb) = (a.support(&n), b.support(&-n));
+        let (ra, rb) = (a.rim(a.end(&ga).0), b.rim(b.end(&gb).0));
+        nearer(&mut best, rim_rim(&ra, &rb, &ga, &gb));
+        if let Some(r) = certified(a, b, best, tol) {
+            return Some(r);
+        }
+    }
+    None
 }
+
+/// restarts of the rim pair's Newton from the support points (then GJK)
+const RESTARTS: usize = 2;
 
 /// keep the candidate (p_a, p_b) in `best` if it is nearer
 #[inline]

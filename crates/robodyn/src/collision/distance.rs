@@ -90,12 +90,15 @@ fn to_half_space(a: &Shape, xa: &Se3, normal: &Vec3, offset: f64, xh: &Se3) -> P
 
 /// signed distance of shape `a` at world pose `xa` to shape `b` at `xb`
 pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance> {
-    // sphere and capsule pairs: the closed form
-    if let (Some((ha, ra)), Some((hb, rb))) = (a.swept_ball(), b.swept_ball()) {
-        return Ok(swept_pair(xa, ha, ra, xb, hb, rb));
-    }
-    // a half-space: the support point of the other shape
+    // the kinds decide the narrow phase in one match, the commonest (two spheres) first
     match (&a.kind, &b.kind) {
+        (ShapeKind::Sphere { radius: ra }, ShapeKind::Sphere { radius: rb }) => return Ok(two_spheres(&xa.p, *ra, &xb.p, *rb)),
+        // a sphere against a cylinder or a box: its centre's nearest boundary point
+        (ShapeKind::Sphere { radius }, ShapeKind::Cylinder { radius: rc, half_length }) => return Ok(sphere_to_primitive(*radius, xa, xb, |c| cylinder_boundary_point(c, *rc, *half_length)).swapped()),
+        (ShapeKind::Cylinder { radius: rc, half_length }, ShapeKind::Sphere { radius }) => return Ok(sphere_to_primitive(*radius, xb, xa, |c| cylinder_boundary_point(c, *rc, *half_length))),
+        (ShapeKind::Sphere { radius }, ShapeKind::Box { half }) => return Ok(sphere_to_primitive(*radius, xa, xb, |c| box_boundary_point(c, half)).swapped()),
+        (ShapeKind::Box { half }, ShapeKind::Sphere { radius }) => return Ok(sphere_to_primitive(*radius, xb, xa, |c| box_boundary_point(c, half))),
+        // a half-space: the support point of the other shape
         (ShapeKind::HalfSpace { .. }, ShapeKind::HalfSpace { .. }) => {
             return Err(Error::OutOfRange { what: "collision pair".into(), detail: "two half-spaces have no distance".into() })
         }
@@ -103,12 +106,9 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
         (ShapeKind::HalfSpace { normal, offset }, _) => return Ok(to_half_space(b, xb, normal, *offset, xa).swapped()),
         _ => {}
     }
-    // a sphere against a cylinder or a box: its centre's nearest boundary point
-    if let Some(r) = sphere_to_primitive(a, xa, b, xb) {
-        return Ok(r.swapped());
-    }
-    if let Some(r) = sphere_to_primitive(b, xb, a, xa) {
-        return Ok(r);
+    // sphere and capsule pairs: the closed form
+    if let (Some((ha, ra)), Some((hb, rb))) = (a.swept_ball(), b.swept_ball()) {
+        return Ok(swept_pair(xa, ha, ra, xb, hb, rb));
     }
     // cylinders with cylinders or capsules: their capsules where those touch the shapes' sides
     let mut start = None;
@@ -127,30 +127,33 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
 }
 
 /// two cylinders whose capsules' closest points `r` (apart) are not both on their sides: the
-/// candidate of `cylinder_pair` where its separating plane certifies it to GJK's tolerance
+/// candidate of `cylinder_pair` where its separating plane certifies it to GJK's tolerance (all
+/// in the world frame: no relative pose to form, no points to carry back)
 fn cylinders_off_sides(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, r: &PairDistance) -> Option<PairDistance> {
     let (ShapeKind::Cylinder { radius: ra, half_length: ha }, ShapeKind::Cylinder { radius: rb, half_length: hb }) = (&a.kind, &b.kind) else { return None };
     if !(r.distance > 0.0) {
         return None;
     }
-    let (r_ab, p_ab) = relative(xa, xb);
-    let ca = Cylinder { radius: *ra, half_length: *ha, r: Mat3::identity(), p: Vec3::zeros() };
-    let cb = Cylinder { radius: *rb, half_length: *hb, r: r_ab, p: p_ab };
-    let (ga, gb) = (xa.r.tr_mul(&(r.p_a - xa.p)), xa.r.tr_mul(&(r.p_b - xa.p)));
-    let (d, pa, pb) = cylinder_pair(&ca, &cb, &ga, &gb, GJK_TOLERANCE)?;
-    let (pa, pb) = (xa.p + xa.r * pa, xa.p + xa.r * pb);
+    let ca = Cylinder { radius: *ra, half_length: *ha, r: xa.r, p: xa.p };
+    let cb = Cylinder { radius: *rb, half_length: *hb, r: xb.r, p: xb.p };
+    let (d, pa, pb) = cylinder_pair(&ca, &cb, &r.p_a, &r.p_b, GJK_TOLERANCE)?;
     Some(PairDistance { distance: d, p_a: pa, p_b: pb, normal: (pb - pa) / d })
+}
+
+/// two spheres (centres `ca`, `cb`, radii `ra`, `rb`): along the centres' segment
+#[inline]
+fn two_spheres(ca: &Vec3, ra: f64, cb: &Vec3, rb: f64) -> PairDistance {
+    let w = cb - ca;
+    let l = w.norm();
+    let n = if l > 1e-300 { w * (1.0 / l) } else { any_normal(&Vec3::z()) };
+    PairDistance { distance: l - ra - rb, p_a: ca + n * ra, p_b: cb - n * rb, normal: n }
 }
 
 /// the closed form of two swept balls (segment half lengths `ha`, `hb` on z, radii `ra`, `rb`)
 #[inline]
 fn swept_pair(xa: &Se3, ha: f64, ra: f64, xb: &Se3, hb: f64, rb: f64) -> PairDistance {
-    // two spheres: along the centres' segment
     if ha == 0.0 && hb == 0.0 {
-        let w = xb.p - xa.p;
-        let l = w.norm();
-        let n = if l > 1e-300 { w / l } else { any_normal(&Vec3::z()) };
-        return PairDistance { distance: l - ra - rb, p_a: xa.p + n * ra, p_b: xb.p - n * rb, normal: n };
+        return two_spheres(&xa.p, ra, &xb.p, rb);
     }
     let (a0, a1) = segment(xa, ha);
     let (b0, b1) = segment(xb, hb);
@@ -177,17 +180,12 @@ fn on_side(s: &Shape, x: &Se3, p: &Vec3) -> bool {
     }
 }
 
-/// `a` a sphere and `b` a cylinder or a box: the distance from B to A (None for other kinds)
+/// a sphere of `radius` at `xa` (A) and a shape B at `xb` whose nearest boundary point to a
+/// point c of its frame, and whether c is inside, is `boundary(c)`: the distance from B to A
 #[inline]
-fn sphere_to_primitive(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Option<PairDistance> {
-    let ShapeKind::Sphere { radius } = a.kind else { return None };
-    let c = xb.r.tr_mul(&(xa.p - xb.p));
-    let (p, inside) = match &b.kind {
-        ShapeKind::Cylinder { radius, half_length } => cylinder_boundary_point(&c, *radius, *half_length),
-        ShapeKind::Box { half } => box_boundary_point(&c, half),
-        _ => return None,
-    };
-    Some(ball_to_boundary(radius, &xa.p, &(xb.p + xb.r * p), inside))
+fn sphere_to_primitive(radius: f64, xa: &Se3, xb: &Se3, boundary: impl Fn(&Vec3) -> (Vec3, bool)) -> PairDistance {
+    let (p, inside) = boundary(&xb.r.tr_mul(&(xa.p - xb.p)));
+    ball_to_boundary(radius, &xa.p, &(xb.p + xb.r * p), inside)
 }
 
 /// the distance from a shape (A) to a ball (B) of `radius` at `c`, given the nearest point `p` of
