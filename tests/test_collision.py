@@ -92,6 +92,44 @@ def test_distances_equal_coal_on_primitives(panda, pin_prim):
     assert checked > 1000
 
 
+def _cylinder_support(T, radius, length, u):
+    """the point of the cylinder (radius, length along z, pose T) farthest along the world u"""
+    R, p = T[:3, :3], T[:3, 3]
+    l = R.T @ u
+    rho = np.hypot(l[0], l[1])
+    k = radius / rho if rho > 0 else 0.0
+    return p + R @ np.array([l[0] * k, l[1] * k, np.copysign(length / 2, l[2])])
+
+
+def test_cylinder_pairs_are_optimal(panda, pin_prim):
+    # separated cylinder pairs (rim to rim, rim to side, face to rim: the rim Newton with its
+    # restarts): witness points on the cylinders, |p_b - p_a| = d, and the plane of the normal
+    # separates the cylinders by d to 1e-12 m (d is then the distance); coal's GJK at 1e-9 stops
+    # above it (its distance up to ~1.6e-9 m larger, its witness points up to ~3e-5 m off along
+    # the rims), so ours is never the larger and within 1e-8 m of it
+    names, shapes = panda.collision.names, panda.collision._core.shapes
+    checked = 0
+    for q in _configs(8, seed=21, spread=0.8):
+        d_coal, *_ = _coal(pin_prim, q)
+        r = panda.distances(q)
+        for k, (a, b) in enumerate(panda.collision_pairs):
+            ia, ib = names.index(a), names.index(b)
+            if shapes[ia][0] != "cylinder" or shapes[ib][0] != "cylinder" or r.distance[k] <= 1e-6:
+                continue
+            (ra, la), (rb, lb) = shapes[ia][1], shapes[ib][1]
+            Ta, Tb = _world_pose(panda, ia, q), _world_pose(panda, ib, q)
+            n, d = r.normal[k], r.distance[k]
+            lower = n @ _cylinder_support(Tb, rb, lb, -n) - n @ _cylinder_support(Ta, ra, la, n)
+            assert d - lower < 1e-12 and d >= lower - 1e-12, (a, b, d, lower)
+            assert abs(np.linalg.norm(r.point_b[k] - r.point_a[k]) - d) < 1e-12
+            for T, rad, ln, p in ((Ta, ra, la, r.point_a[k]), (Tb, rb, lb, r.point_b[k])):
+                loc = np.linalg.solve(T, np.r_[p, 1])[:3]
+                assert np.hypot(loc[0], loc[1]) < rad + 1e-12 and abs(loc[2]) < ln / 2 + 1e-12
+            assert -1e-8 < d_coal[k] - d < 1e-8 and d <= d_coal[k] + 1e-12
+            checked += 1
+    assert checked > 150
+
+
 def test_far_pairs_are_exact(panda, pin_prim):
     # the arm stretched: pairs up to ~1 m apart get exact distances, no cut-off
     q = np.array([0, 0.3, 0, -0.2, 0, 3.0, 0.5, 0.02, 0.02])

@@ -173,12 +173,14 @@ fn classify(geom: &GeometryModel, pairs: &[(usize, usize)], all_poses: &[Vec<Se3
         *hist.entry(k).or_insert(0) += 1;
     }
     println!("uncertified by feature: {hist:?}");
-    // `-- DUMP spin-cylinders`: the certified cylinder pairs for 3 s (for a profiler)
-    if std::env::args().nth(2).as_deref() == Some("spin-cylinders") {
+    // `-- DUMP spin-cylinders` / `spin-touching`: the certified cylinder pairs, or those whose
+    // capsules touch, for 3 s (for a profiler)
+    let spin = std::env::args().nth(2);
+    if let Some(k) = spin.as_deref().and_then(|s| ["spin-cylinders", "spin-touching"].iter().position(|n| *n == s)) {
         let t = Instant::now();
         let mut sum = 0.0;
         while t.elapsed().as_secs_f64() < 3.0 {
-            for &(c, a, b) in &groups[1] {
+            for &(c, a, b) in &groups[[1, 3][k]] {
                 sum += pair_distance(&geom.objects[a].shape, &all_poses[c][a], &geom.objects[b].shape, &all_poses[c][b]).unwrap().distance;
             }
         }

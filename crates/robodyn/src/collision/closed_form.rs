@@ -77,7 +77,12 @@ pub fn swept_balls(a0: &Vec3, a1: &Vec3, ra: f64, b0: &Vec3, b1: &Vec3, rb: f64)
 pub fn cylinder_boundary_point(c: &Vec3, radius: f64, half_length: f64) -> (Vec3, bool) {
     let rho = (c.x * c.x + c.y * c.y).sqrt();
     // the radial direction (any for a point on the axis)
-    let (ux, uy) = if rho > 0.0 { (c.x / rho, c.y / rho) } else { (1.0, 0.0) };
+    let (ux, uy) = if rho > 0.0 {
+        let k = 1.0 / rho;
+        (c.x * k, c.y * k)
+    } else {
+        (1.0, 0.0)
+    };
     if rho <= radius && c.z.abs() <= half_length {
         let (side, cap) = (radius - rho, half_length - c.z.abs());
         let p = if cap < side { Vec3::new(c.x, c.y, half_length.copysign(c.z)) } else { Vec3::new(ux * radius, uy * radius, c.z) };

@@ -294,6 +294,56 @@ mod tests {
         }
     }
 
+    #[test]
+    fn turn_is_the_half_angle_tangent_rotation() {
+        // unit to rounding, by 2 atan(d / 2) (= d to third order), long steps by less than pi
+        for (c, s) in [(1.0, 0.0), (0.6, -0.8), ((0.3f64).cos(), (0.3f64).sin())] {
+            for d in [-40.0, -2.0, -0.5, -1e-4, 1e-7, 0.3, 3.0] {
+                let (c1, s1) = turn((c, s), d);
+                assert!((c1 * c1 + s1 * s1 - 1.0).abs() < 1e-15);
+                let angle = (c * s1 - s * c1).atan2(c * c1 + s * s1);
+                assert!((angle - 2.0 * (0.5 * d).atan()).abs() < 1e-14, "{d}: {angle}");
+            }
+        }
+    }
+
+    #[test]
+    fn capsule_guesses_are_nearly_always_certified() {
+        // Panda-sized cylinders (radius 0.015-0.09 m, length 0.03-0.28 m) at random poses with
+        // their capsules apart and the capsules' witnesses off a side: from the capsules' closest
+        // points (as `pair_distance` does) the rim Newton with its restarts certifies 2996 of
+        // these 3000 (2990 without the restarts: rim pairs on another local minimum; on the
+        // Panda's own pairs 1.04 of 27 per configuration went to GJK without them, 0.06 with),
+        // and every certified answer is GJK's distance to 1e-12 m (a deterministic sequence)
+        use crate::collision::closed_form::swept_balls;
+        let mut x = 0x2545F4914F6CDD1Du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut tried, mut certified) = (0, 0);
+        while tried < 3000 {
+            let (ra, ha, rb, hb) = (0.015 + 0.075 * next(), 0.015 + 0.125 * next(), 0.015 + 0.075 * next(), 0.015 + 0.125 * next());
+            let r = nalgebra::Rotation3::from_euler_angles(6.3 * next(), 6.3 * next(), 6.3 * next()).into_inner();
+            let p = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 1.2;
+            let (a, b) = (cyl(ra, ha, Mat3::identity(), Vec3::zeros()), cyl(rb, hb, r, p));
+            let zb = r.column(2).into_owned();
+            let (d, ga, gb, _) = swept_balls(&Vec3::new(0.0, 0.0, -ha), &Vec3::new(0.0, 0.0, ha), ra, &(p - zb * hb), &(p + zb * hb), rb);
+            if d <= 0.0 || (ga.z.abs() <= ha && (gb - p).dot(&zb).abs() <= hb) {
+                continue;
+            }
+            tried += 1;
+            let Some((d, _, _)) = cylinder_pair(&a, &b, &ga, &gb, 1e-12) else { continue };
+            certified += 1;
+            let (ca, cb) = (Core::Cylinder { radius: ra, half_length: ha }, Core::Cylinder { radius: rb, half_length: hb });
+            let Gjk::Separated { distance, gap, .. } = gjk_distance(&ca, &cb, &r, &p, &-p, 1e-13) else { panic!("GJK: touching") };
+            assert!(d <= distance + 1e-12 && d >= distance - gap - 1e-12, "d {d} gjk {distance}");
+        }
+        assert!(certified >= 2994, "{certified} of {tried} certified");
+    }
+
     fn cyl(radius: f64, half_length: f64, r: Mat3, p: Vec3) -> Cylinder {
         Cylinder { radius, half_length, r, p }
     }
