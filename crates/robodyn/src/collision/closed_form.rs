@@ -146,6 +146,31 @@ mod tests {
     }
 
     #[test]
+    fn sphere_centre_inside_a_cylinder_or_a_box() {
+        // the centre leaves through the nearest face: depth r + that face's distance, a unit
+        // normal along which the sphere (B) leaves, witness points on the face and the sphere
+        let at = |x: f64, y: f64, z: f64| Se3::from_translation(Vec3::new(x, y, z));
+        let s = Shape::sphere(0.05).unwrap();
+        let cyl = Shape::cylinder(0.2, 0.4).unwrap();
+        let cuboid = Shape::cuboid(Vec3::new(0.4, 0.3, 0.2)).unwrap();
+        // (shape, sphere centre, depth, normal, witness on the shape)
+        let cases = [
+            (&cyl, Vec3::new(0.12, 0.0, 0.05), -(0.08 + 0.05), Vec3::x(), Vec3::new(0.2, 0.0, 0.05)),
+            (&cyl, Vec3::new(0.0, -0.03, -0.17), -(0.03 + 0.05), -Vec3::z(), Vec3::new(0.0, -0.03, -0.2)),
+            (&cuboid, Vec3::new(0.05, 0.12, 0.0), -(0.03 + 0.05), Vec3::y(), Vec3::new(0.05, 0.15, 0.0)),
+        ];
+        for (shape, c, depth, n, p) in cases {
+            let r = pair_distance(shape, &Se3::identity(), &s, &at(c.x, c.y, c.z)).unwrap();
+            assert!((r.distance - depth).abs() < 1e-14, "{} vs {depth}", r.distance);
+            assert!((r.normal - n).norm() < 1e-14, "{:?}", r.normal);
+            assert!((r.p_a - p).norm() < 1e-14 && (r.p_b - (c - n * 0.05)).norm() < 1e-14);
+            // seen from the sphere: the same, swapped
+            let q = pair_distance(&s, &at(c.x, c.y, c.z), shape, &Se3::identity()).unwrap();
+            assert!((q.distance - depth).abs() < 1e-14 && (q.normal + n).norm() < 1e-14 && (q.p_b - p).norm() < 1e-14);
+        }
+    }
+
+    #[test]
     fn bad_sizes_are_refused() {
         assert!(Shape::sphere(-1.0).is_err() && Shape::sphere(f64::NAN).is_err());
         assert!(Shape::capsule(0.1, -0.1).is_err() && Shape::cylinder(0.1, 0.0).is_err());

@@ -197,6 +197,9 @@ pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64)
     if let Some(r) = certified(a, b, best, tol) {
         return Some(r);
     }
+    if let Some(r) = restart(a, b, &mut best, tol) {
+        return Some(r);
+    }
     // then the others, and the end faces against the other's rim
     match (end_a, end_b) {
         (true, true) => {
@@ -214,20 +217,20 @@ pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64)
     if let Some(r) = certified(a, b, best, tol) {
         return Some(r);
     }
-    // a rim pair whose Newton ended on another local minimum of the circles' distance (they have
-    // up to four): again from the support points along the best candidate's normal, the points
-    // the separating-plane test found beyond that plane (a GJK step's new vertices)
-    for _ in 0..RESTARTS {
-        let (d, pa, pb) = best?;
-        let n = (pb - pa) / d;
-        let (ga, gb) = (a.support(&n), b.support(&-n));
-        let (ra, rb) = (a.rim(a.end(&ga).0), b.rim(b.end(&gb).0));
-        nearer(&mut best, rim_rim(&ra, &rb, &ga, &gb));
-        if let Some(r) = certified(a, b, best, tol) {
-            return Some(r);
-        }
-    }
-    None
+    (0..RESTARTS).find_map(|_| restart(a, b, &mut best, tol))
+}
+
+/// a rim pair whose Newton ended on another local minimum of the circles' distance (they have
+/// up to four): again from the support points along the best candidate's normal (the points the
+/// separating-plane test found beyond that plane: a GJK step's new vertices), kept if nearer;
+/// the best candidate if certified
+fn restart(a: &Cylinder, b: &Cylinder, best: &mut Option<(f64, Vec3, Vec3)>, tol: f64) -> Option<(f64, Vec3, Vec3)> {
+    let (d, pa, pb) = (*best)?;
+    let n = (pb - pa) / d;
+    let (ga, gb) = (a.support(&n), b.support(&-n));
+    let (ra, rb) = (a.rim(a.end(&ga).0), b.rim(b.end(&gb).0));
+    nearer(best, rim_rim(&ra, &rb, &ga, &gb));
+    certified(a, b, *best, tol)
 }
 
 /// restarts of the rim pair's Newton from the support points (then GJK)

@@ -194,7 +194,7 @@ fn sphere_to_primitive(radius: f64, xa: &Se3, xb: &Se3, boundary: impl Fn(&Vec3)
 fn ball_to_boundary(radius: f64, c: &Vec3, p: &Vec3, inside: bool) -> PairDistance {
     let w = c - p;
     let l = w.norm();
-    let n = if l > 1e-300 { w * (if inside { -1.0 } else { 1.0 } / l) } else { any_normal(c) };
+    let n = if l > 1e-300 { w * ((if inside { -1.0 } else { 1.0 }) / l) } else { any_normal(c) };
     let depth = if inside { -l } else { l };
     PairDistance { distance: depth - radius, p_a: *p, p_b: c - n * radius, normal: n }
 }
