@@ -13,9 +13,15 @@ use robodyn::model::urdf::model_from_urdf;
 use std::sync::Arc;
 use std::time::Instant;
 
-/// seconds per call of `f`, the best of 5 runs of `reps` calls
-fn time(reps: usize, mut f: impl FnMut()) -> f64 {
-    (0..5)
+/// seconds per call of `f`, the best of 5 runs of `reps` calls (short runs, the best of many:
+/// on a shared machine a long one is mostly the time others had the core)
+fn time(reps: usize, f: impl FnMut()) -> f64 {
+    time_runs(5, reps, f)
+}
+
+/// seconds per call of `f`, the best of `runs` runs of `reps` calls
+fn time_runs(runs: usize, reps: usize, mut f: impl FnMut()) -> f64 {
+    (0..runs)
         .map(|_| {
             let t = Instant::now();
             for _ in 0..reps {
@@ -79,11 +85,11 @@ fn main() {
     }
     // whole calls, then forward kinematics and the object poses alone
     let mut k = 0;
-    let t_all = time(200, || {
+    let t_all = time_runs(40, n_q, || {
         compute_distances(&model, &mut data, &geom, &qs[k % n_q], &mut poses, &mut out).unwrap();
         k += 1;
     });
-    let t_fk = time(2000, || {
+    let t_fk = time_runs(200, 100, || {
         update_poses(&model, &mut data, &geom, &qs[k % n_q], &mut poses);
         k += 1;
     });

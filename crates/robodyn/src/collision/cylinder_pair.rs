@@ -107,7 +107,8 @@ const LAST_STEP: f64 = 1e-6;
 /// the closest points of two circles by Newton's method on their angles, from the points of
 /// each nearest the direction towards `ga` / `gb` (guesses of the other's point)
 fn rim_rim(a: &Circle, b: &Circle, ga: &Vec3, gb: &Vec3) -> Option<(Vec3, Vec3)> {
-    let (mut ua, mut ub) = (in_plane(a, &(gb - a.centre))?, in_plane(b, &(ga - b.centre))?);
+    let mut ua = in_plane(a, &(gb - a.centre))?;
+    let mut ub = in_plane(b, &(at(a, ua).0 - b.centre)).or_else(|| in_plane(b, &(ga - b.centre)))?;
     for _ in 0..NEWTON_STEPS {
         let ((p, dp), (q, dq)) = (at(a, ua), at(b, ub));
         let w = p - q;
