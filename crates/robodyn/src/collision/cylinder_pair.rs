@@ -198,7 +198,8 @@ pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64)
     if let Some(r) = certified(a, b, best, tol) {
         return Some(r);
     }
-    if let Some(r) = restart(a, b, &mut best, tol) {
+    // the first restart right away (the commonest miss: a rim pair on another local minimum)
+    if let Some(r) = (RESTARTS > 0).then(|| restart(a, b, &mut best, tol)).flatten() {
         return Some(r);
     }
     // then the others, and the end faces against the other's rim
@@ -218,7 +219,7 @@ pub fn cylinder_pair(a: &Cylinder, b: &Cylinder, ga: &Vec3, gb: &Vec3, tol: f64)
     if let Some(r) = certified(a, b, best, tol) {
         return Some(r);
     }
-    (0..RESTARTS).find_map(|_| restart(a, b, &mut best, tol))
+    (1..RESTARTS).find_map(|_| restart(a, b, &mut best, tol))
 }
 
 /// a rim pair whose Newton ended on another local minimum of the circles' distance (they have
@@ -234,7 +235,8 @@ fn restart(a: &Cylinder, b: &Cylinder, best: &mut Option<(f64, Vec3, Vec3)>, tol
     certified(a, b, *best, tol)
 }
 
-/// restarts of the rim pair's Newton from the support points (then GJK)
+/// restarts of the rim pair's Newton from the support points (then GJK): the first after the
+/// first candidate, the others after all the features
 const RESTARTS: usize = 2;
 
 /// keep the candidate (p_a, p_b) in `best` if it is nearer
@@ -315,8 +317,8 @@ mod tests {
     fn capsule_guesses_are_nearly_always_certified() {
         // Panda-sized cylinders (radius 0.015-0.09 m, length 0.03-0.28 m) at random poses with
         // their capsules apart and the capsules' witnesses off a side: from the capsules' closest
-        // points (as `pair_distance` does) the rim Newton with its restarts certifies 2996 of
-        // these 3000 (2990 without the restarts: rim pairs on another local minimum; on the
+        // points (as `pair_distance` does) the rim Newton with its restarts certifies 9986 of
+        // these 10000 (9973 without the restarts: rim pairs on another local minimum; on the
         // Panda's own pairs 1.04 of 27 per configuration went to GJK without them, 0.06 with),
         // and every certified answer is GJK's distance to 1e-12 m (a deterministic sequence)
         use crate::collision::closed_form::swept_balls;
@@ -328,7 +330,7 @@ mod tests {
             (x >> 11) as f64 / (1u64 << 53) as f64
         };
         let (mut tried, mut certified) = (0, 0);
-        while tried < 3000 {
+        while tried < 10000 {
             let (ra, ha, rb, hb) = (0.015 + 0.075 * next(), 0.015 + 0.125 * next(), 0.015 + 0.075 * next(), 0.015 + 0.125 * next());
             let r = nalgebra::Rotation3::from_euler_angles(6.3 * next(), 6.3 * next(), 6.3 * next()).into_inner();
             let p = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 1.2;
@@ -345,7 +347,7 @@ mod tests {
             let Gjk::Separated { distance, gap, .. } = gjk_distance(&ca, &cb, &r, &p, &-p, 1e-13) else { panic!("GJK: touching") };
             assert!(d <= distance + 1e-12 && d >= distance - gap - 1e-12, "d {d} gjk {distance}");
         }
-        assert!(certified >= 2994, "{certified} of {tried} certified");
+        assert!(certified >= 9980, "{certified} of {tried} certified");
     }
 
     fn cyl(radius: f64, half_length: f64, r: Mat3, p: Vec3) -> Cylinder {
