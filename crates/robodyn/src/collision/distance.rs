@@ -121,6 +121,13 @@ pub fn pair_distance(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDis
         if let Some(c) = cylinders_off_sides(a, xa, b, xb, &r) {
             return Ok(c);
         }
+        // capsules that touch: the cores most likely overlap, so EPA first (its own GJK tells;
+        // a second GJK run to the same overlap is saved), the distance by GJK where they do not
+        if !(r.distance > 0.0) {
+            if let Some(p) = epa(a, xa, b, xb) {
+                return Ok(p);
+            }
+        }
         start = Some(r.p_a - r.p_b);
     }
     gjk_pair(a, xa, b, xb, start)
@@ -242,13 +249,8 @@ fn penetration(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance>
     if let (ShapeKind::Sphere { radius }, Some(ga)) = (&b.kind, a.parry()) {
         return Ok(sphere_in_parry_shape(*radius, &xb.p, ga, &a.parry_frame(xa)));
     }
-    // our EPA from GJK's tetrahedron; the cores grown by their radii along the normal
-    let (r_ab, p_ab) = relative(xa, xb);
-    let v0 = first_direction(a, xa, b, &r_ab, &p_ab, None);
-    if let Some((depth, pa, pb, n)) = epa_penetration(a.core(), b.core(), &r_ab, &p_ab, &v0, EPA_TOLERANCE) {
-        let (ma, mb) = (a.margin(), b.margin());
-        let world = |p: Vec3| xa.p + xa.r * p;
-        return Ok(PairDistance { distance: -depth - ma - mb, p_a: world(pa + n * ma), p_b: world(pb - n * mb), normal: xa.r * n });
+    if let Some(p) = epa(a, xa, b, xb) {
+        return Ok(p);
     }
     // touching cores, or a polytope EPA could not grow: parry's EPA
     let (Some(ga), Some(gb)) = (a.parry(), b.parry()) else {
@@ -258,6 +260,17 @@ fn penetration(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Result<PairDistance>
         .map_err(|_| Error::OutOfRange { what: "collision pair".into(), detail: format!("no distance between {:?} and {:?}", a.kind, b.kind) })?
         .ok_or_else(|| Error::OutOfRange { what: "collision pair".into(), detail: "the narrow phase gave no answer".into() })?;
     Ok(PairDistance { distance: c.dist, p_a: nv(c.point1), p_b: nv(c.point2), normal: nv(c.normal1) })
+}
+
+/// our EPA from GJK's tetrahedron, the cores grown by their radii along the normal; None where
+/// the cores are apart or touch, or EPA's polytope degenerates
+fn epa(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3) -> Option<PairDistance> {
+    let (r_ab, p_ab) = relative(xa, xb);
+    let v0 = first_direction(a, xa, b, &r_ab, &p_ab, None);
+    let (depth, pa, pb, n) = epa_penetration(a.core(), b.core(), &r_ab, &p_ab, &v0, EPA_TOLERANCE)?;
+    let (ma, mb) = (a.margin(), b.margin());
+    let world = |p: Vec3| xa.p + xa.r * p;
+    Some(PairDistance { distance: -depth - ma - mb, p_a: world(pa + n * ma), p_b: world(pb - n * mb), normal: xa.r * n })
 }
 
 /// the distance from shape `g` (A, at parry pose `x`) to a sphere (B) of `radius` at `c`, by
