@@ -77,7 +77,12 @@ pub fn swept_balls(a0: &Vec3, a1: &Vec3, ra: f64, b0: &Vec3, b1: &Vec3, rb: f64)
 pub fn cylinder_boundary_point(c: &Vec3, radius: f64, half_length: f64) -> (Vec3, bool) {
     let rho = (c.x * c.x + c.y * c.y).sqrt();
     // the radial direction (any for a point on the axis)
-    let (ux, uy) = if rho > 0.0 { (c.x / rho, c.y / rho) } else { (1.0, 0.0) };
+    let (ux, uy) = if rho > 0.0 {
+        let k = 1.0 / rho;
+        (c.x * k, c.y * k)
+    } else {
+        (1.0, 0.0)
+    };
     if rho <= radius && c.z.abs() <= half_length {
         let (side, cap) = (radius - rho, half_length - c.z.abs());
         let p = if cap < side { Vec3::new(c.x, c.y, half_length.copysign(c.z)) } else { Vec3::new(ux * radius, uy * radius, c.z) };
@@ -138,6 +143,31 @@ mod tests {
         // far cylinders: exact (side to side, 2 m apart, radii 0.2)
         let d = pair_distance(&cyl, &at(0.0, 0.0, 0.0), &cyl, &at(2.0, 0.0, 0.0)).unwrap();
         assert!((d.distance - 1.6).abs() < 1e-12, "{}", d.distance);
+    }
+
+    #[test]
+    fn sphere_centre_inside_a_cylinder_or_a_box() {
+        // the centre leaves through the nearest face: depth r + that face's distance, a unit
+        // normal along which the sphere (B) leaves, witness points on the face and the sphere
+        let at = |x: f64, y: f64, z: f64| Se3::from_translation(Vec3::new(x, y, z));
+        let s = Shape::sphere(0.05).unwrap();
+        let cyl = Shape::cylinder(0.2, 0.4).unwrap();
+        let cuboid = Shape::cuboid(Vec3::new(0.4, 0.3, 0.2)).unwrap();
+        // (shape, sphere centre, depth, normal, witness on the shape)
+        let cases = [
+            (&cyl, Vec3::new(0.12, 0.0, 0.05), -(0.08 + 0.05), Vec3::x(), Vec3::new(0.2, 0.0, 0.05)),
+            (&cyl, Vec3::new(0.0, -0.03, -0.17), -(0.03 + 0.05), -Vec3::z(), Vec3::new(0.0, -0.03, -0.2)),
+            (&cuboid, Vec3::new(0.05, 0.12, 0.0), -(0.03 + 0.05), Vec3::y(), Vec3::new(0.05, 0.15, 0.0)),
+        ];
+        for (shape, c, depth, n, p) in cases {
+            let r = pair_distance(shape, &Se3::identity(), &s, &at(c.x, c.y, c.z)).unwrap();
+            assert!((r.distance - depth).abs() < 1e-14, "{} vs {depth}", r.distance);
+            assert!((r.normal - n).norm() < 1e-14, "{:?}", r.normal);
+            assert!((r.p_a - p).norm() < 1e-14 && (r.p_b - (c - n * 0.05)).norm() < 1e-14);
+            // seen from the sphere: the same, swapped
+            let q = pair_distance(&s, &at(c.x, c.y, c.z), shape, &Se3::identity()).unwrap();
+            assert!((q.distance - depth).abs() < 1e-14 && (q.normal + n).norm() < 1e-14 && (q.p_b - p).norm() < 1e-14);
+        }
     }
 
     #[test]
