@@ -8,6 +8,10 @@ use robodyn::kinematics::fk_batch;
 use robodyn::kinematics::fk::{forward_kinematics, link_frame, tool_pose};
 use robodyn::kinematics::jacobian::{compute_jacobian_analytic, jacobian_dot_qd, jacobian_row_major, Frame, Rep};
 
+/// batched tool poses of at least this many bytes (8 MB: 62,500 poses) are written by streaming
+/// stores (`fk_batch::Stores`); smaller ones stay in the cache for the caller to read
+const STREAM_BYTES: usize = 8 << 20;
+
 #[pymethods]
 impl PyModel {
     /// Tool pose: fk(q) -> (4, 4) homogeneous transform, or (N, 4, 4) for q of shape (N, n).
@@ -41,14 +45,16 @@ impl PyModel {
                 // serial chain: SIMD lanes across configurations, rayon across chunks, each chunk
                 // checked as it is read; angles too large for the lane sin/cos row by row
                 let (arr, o) = convert::output(py, out, qi.rows, &[4, 4], &[Some(&qi)])?;
-                let chunk = convert::chunk_rows(rows, 1024, 1024, 1);
+                let chunk = convert::chunk_rows(rows, 1024, 8192, 4);
+                // an output larger than the cache goes to memory by streaming stores
+                let stores = if rows * 16 * 8 >= STREAM_BYTES { fk_batch::Stores::Streaming } else { fk_batch::Stores::Cached };
                 let slow = |m: &ModelRef, qb: &[f64], ob: &mut [f64]| {
                     let mut data = m.data();
                     for (qk, ok) in qb.chunks_exact(m.nv()).zip(ob.chunks_exact_mut(16)) {
                         tool_pose(m, &mut data, qk).write_row_major(ok);
                     }
                 };
-                convert::par_checked(py, &model, "q", &qi, self.enforce(), o, 16, chunk, |m, qb, ob| fk_batch::fk_chain_rows(m, qb, ob), slow)?;
+                convert::par_checked(py, &model, "q", &qi, self.enforce(), o, 16, chunk, |m, qb, ob| fk_batch::fk_chain_rows(m, qb, ob, stores), slow)?;
                 return Ok(arr);
             }
             convert::check_joint_values("q", &qi, &model, self.enforce())?;

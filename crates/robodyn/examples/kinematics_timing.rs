@@ -4,7 +4,7 @@
 //! kernel on one core for the Puma and every URDF given (e.g. the UR5 and Panda of
 //! example-robot-data: `benches/bench_urdf.py` runs the same kernel from Python on 200,000 rows).
 use robodyn::kinematics::fk::tool_pose;
-use robodyn::kinematics::fk_batch::fk_chain_rows;
+use robodyn::kinematics::fk_batch::{fk_chain_rows, Stores};
 use robodyn::kinematics::jacobian::Frame;
 use robodyn::math::Se3;
 use robodyn::model::dh::{model_from_dh, Convention, DhLink};
@@ -17,20 +17,16 @@ fn time_batch(name: &str, model: &Model, rows: usize) {
     let n = model.nv();
     let qs: Vec<f64> = (0..rows * n).map(|i| ((i * 7919) % 1000) as f64 * 0.006 - 3.0).collect();
     let mut out = vec![0.0; rows * 16];
-    // best of 5: the least disturbed by other jobs
-    let best = |f: &mut dyn FnMut()| (0..5).map(|_| {
+    // best of `k`: the least disturbed by other jobs
+    let best_of = |k: usize, f: &mut dyn FnMut()| (0..k).map(|_| {
         let t = Instant::now();
         f();
         t.elapsed().as_secs_f64()
     }).fold(f64::INFINITY, f64::min);
-    let big = best(&mut || assert!(fk_chain_rows(model, &qs, &mut out))) / rows as f64;
+    let big = best_of(5, &mut || assert!(fk_chain_rows(model, &qs, &mut out, Stores::Streaming))) / rows as f64;
+    // a short call many times: its best is the kernel undisturbed
     let m = 8192.min(rows);
-    let reps = (rows / m).max(1);
-    let small = best(&mut || {
-        for _ in 0..reps {
-            assert!(fk_chain_rows(model, &qs[..n * m], &mut out[..16 * m]));
-        }
-    }) / (reps * m) as f64;
+    let small = best_of(50, &mut || assert!(fk_chain_rows(model, &qs[..n * m], &mut out[..16 * m], Stores::Cached))) / m as f64;
     println!("fk batch {name:>10} (one core, {n} joints): {:.1} ns/config on {rows} rows, {:.1} ns/config on {m} in cache ({:.6})", big * 1e9, small * 1e9, out[3]);
 }
 
