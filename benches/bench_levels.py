@@ -21,8 +21,9 @@ Rows (robodyn vs peer):
   to allocate and fill an output of the same shape once (``np.empty(shape).fill(1.0)``);
 - the computed-torque loop (UR5 URDF, 10 s at 1 kHz) vs Drake, when ``pydrake`` is installed.
 
-Times are process CPU time per call (best of interleaved rounds) for single calls and best-of-3
-wall time for batches. Run: python benches/bench_levels.py [--repeats 3] [--quick] [--levels scalar avx2]
+Times are process CPU time per call (best of interleaved rounds) for single calls and best-of-5
+wall time for batches (robodyn and the fill interleaved). Run: python benches/bench_levels.py
+[--repeats 3] [--quick] [--levels scalar avx2] [--only batch ...]
 """
 from __future__ import annotations
 
@@ -159,9 +160,11 @@ def batch_rows(out, nbatch):
                                 ("batched rnea", lambda: r.inverse_dynamics(Q, QD, QDD), (nbatch, n))):
             run()
             fill_run = lambda: np.empty(shape).fill(1.0)  # noqa: E731
-            t = once(run, repeat=5) / nbatch
-            fill = once(fill_run, repeat=5) / nbatch
-            out.append({"group": "batch", "robot": name, "row": key + " (wall)", "ours": t, "peer": fill, "peer_name": "numpy fill"})
+            # best of 5 rounds, robodyn and the fill interleaved (a burst of other jobs hits both)
+            t = fill = np.inf
+            for _ in range(5):
+                t, fill = min(t, once(run, repeat=1)), min(fill, once(fill_run, repeat=1))
+            out.append({"group": "batch", "robot": name, "row": key + " (wall)", "ours": t / nbatch, "peer": fill / nbatch, "peer_name": "numpy fill"})
             # process CPU time over all threads: the work, whatever share of the cores this job gets
             t, fill = cpu_once(run, repeat=5) / nbatch, cpu_once(fill_run, repeat=5) / nbatch
             out.append({"group": "batch", "robot": name, "row": key + " (CPU, all threads)", "ours": t, "peer": fill, "peer_name": "numpy fill"})
@@ -218,13 +221,21 @@ def control_rows(out):
     out.append({"group": "control", "robot": "UR5", "row": "computed torque 10 s at 1 kHz", "ours": ours, "peer": drake_t, "peer_name": "Drake"})
 
 
+GROUPS = ("single", "urdf", "batch", "ik", "control")
+
+
 def child(args):
     out = []
-    single_dh(out, args.rounds)
-    urdf_rows(out, args.rounds)
-    batch_rows(out, 20_000 if args.quick else 200_000)
-    ik_rows(out, 100 if args.quick else 500)
-    if not args.no_control:
+    only = set(args.only or GROUPS)
+    if "single" in only:
+        single_dh(out, args.rounds)
+    if "urdf" in only:
+        urdf_rows(out, args.rounds)
+    if "batch" in only:
+        batch_rows(out, 20_000 if args.quick else 200_000)
+    if "ik" in only:
+        ik_rows(out, 100 if args.quick else 500)
+    if "control" in only and not args.no_control:
         control_rows(out)
     print(json.dumps({"level": rd.simd_level(), "rows": out}))
 
@@ -260,6 +271,7 @@ def main():
     ap.add_argument("--levels", nargs="+", choices=LEVELS, help="default: every level this CPU has")
     ap.add_argument("--quick", action="store_true", help="20 000-state batches, 100 IK poses")
     ap.add_argument("--no-control", action="store_true", help="skip the Drake control loop")
+    ap.add_argument("--only", nargs="+", choices=GROUPS, help="these groups of rows only (default: all)")
     ap.add_argument("--json", help="also write every measurement to this file")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -272,7 +284,7 @@ def main():
     loads = [os.getloadavg()[0]]
     for _ in range(args.repeats):
         for lv in levels:
-            cmd = [sys.executable, __file__, "--child", "--rounds", str(args.rounds)] + ["--quick"] * args.quick + ["--no-control"] * args.no_control
+            cmd = [sys.executable, __file__, "--child", "--rounds", str(args.rounds)] + ["--quick"] * args.quick + ["--no-control"] * args.no_control + (["--only", *args.only] if args.only else [])
             res = subprocess.run(cmd, env=dict(os.environ, ROBODYN_SIMD=lv), capture_output=True, text=True)
             if res.returncode != 0:
                 sys.exit(f"the {lv} run failed:\n{res.stderr}")

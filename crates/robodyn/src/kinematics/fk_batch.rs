@@ -403,8 +403,8 @@ mod avx2 {
     /// `sin_cos` of K vectors at once, [sin, cos] each, every stage for all K before the next:
     /// one sin / cos is a chain of about 30 dependent operations, and the CPU's scheduler sees
     /// only a few dozen operations ahead, so K chains side by side keep its multiply-add units
-    /// busy where one chain at a time left them waiting (2: the sines and cosines of a block
-    /// took 30 % less time than one at a time). Loops over K, not closures: a closure does not
+    /// busy where one chain at a time left them waiting (`Plan::run` takes three joints at a
+    /// time: 15 % less time than one at a time on the AVX2 EPYC, two: 7 %). Loops over K, not closures: a closure does not
     /// take the caller's target features, and the intrinsics in it would be calls
     #[inline(always)]
     unsafe fn sin_cos_k<const K: usize>(x: [__m256d; K]) -> [[__m256d; 2]; K] {
@@ -463,9 +463,9 @@ mod avx2 {
             let kb = _mm256_castpd_si256(t[i]);
             let odd = _mm256_castsi256_pd(_mm256_slli_epi64::<63>(kb));
             let (s0, c0) = (_mm256_blendv_pd(sr, cr, odd), _mm256_blendv_pd(cr, sr, odd));
-            let two = _mm256_set1_epi64x(2);
-            let ss = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(kb, two)));
-            let cs = _mm256_castsi256_pd(_mm256_slli_epi64::<62>(_mm256_and_si256(_mm256_add_epi64(kb, _mm256_set1_epi64x(1)), two)));
+            // (bit 1 of k for sin, bit 0 xor bit 1 for cos, moved to the sign bit)
+            let ss = _mm256_and_pd(_mm256_castsi256_pd(_mm256_slli_epi64::<62>(kb)), _mm256_set1_pd(-0.0));
+            let cs = _mm256_xor_pd(odd, ss);
             out[i] = [_mm256_xor_pd(s0, ss), _mm256_xor_pd(c0, cs)];
         }
         out
@@ -482,6 +482,10 @@ mod avx2 {
             let (mut a, mut b) = (x[0], x[1]);
             std::arch::asm!("/* {0} {1} */", inout(ymm_reg) a, inout(ymm_reg) b, options(pure, nomem, nostack, preserves_flags));
             (x[0], x[1]) = (a, b);
+        } else if K == 3 {
+            let (mut a, mut b, mut c) = (x[0], x[1], x[2]);
+            std::arch::asm!("/* {0} {1} {2} */", inout(ymm_reg) a, inout(ymm_reg) b, inout(ymm_reg) c, options(pure, nomem, nostack, preserves_flags));
+            (x[0], x[1], x[2]) = (a, b, c);
         }
     }
 
@@ -570,8 +574,14 @@ mod avx2 {
                 // the block's 4 rows of q
                 let qb = q.as_ptr().add(4 * b * n);
                 let rq = [qb, qb.add(n), qb.add(2 * n), qb.add(3 * n)];
+                // three joints at a time, two where three would leave one
                 let mut k = 0;
-                while k + 2 <= n {
+                while n - k >= 3 && n - k != 4 {
+                    let x = [self.angle(rq, k, &mut big), self.angle(rq, k + 1, &mut big), self.angle(rq, k + 2, &mut big)];
+                    [*sp.add(k), *sp.add(k + 1), *sp.add(k + 2)] = sin_cos_k(x);
+                    k += 3;
+                }
+                while n - k >= 2 {
                     let x = [self.angle(rq, k, &mut big), self.angle(rq, k + 1, &mut big)];
                     [*sp.add(k), *sp.add(k + 1)] = sin_cos_k(x);
                     k += 2;
@@ -849,7 +859,7 @@ mod tests {
 
     /// the AVX2 twin (4 poses a block) against `block_fast::<4, true>`, the lane code it is the
     /// twin of, on the DH chains of `dh_chain` with every tool of `tools`, their right-angle
-    /// alphas and general ones: equal value for value (`==`: where the twin leaves out a product
+    /// alphas and general ones, and random chains of 1 to 8 joints: equal value for value (`==`: where the twin leaves out a product
     /// by 0 or 1, a zero's sign may differ), by plain and by streaming stores at every alignment
     /// of the output to a 64-byte line, nothing written outside it
     #[cfg(target_arch = "x86_64")]
@@ -859,21 +869,26 @@ mod tests {
             return; // no AVX2 here: the twin never runs
         }
         let general = [0.3, -1.2, 2.5, 0.0, std::f64::consts::PI, -0.01];
-        for alphas in [None, Some(general)] {
-            for (conv, tool) in [Convention::Standard, Convention::Modified].into_iter().flat_map(|c| tools().into_iter().map(move |t| (c, t))) {
-                let model = dh_chain(conv, tool, alphas);
+        let dh = [None, Some(general)].into_iter().flat_map(|al| [Convention::Standard, Convention::Modified].into_iter().flat_map(move |c| tools().into_iter().map(move |t| (format!("{c:?} tool {t:?} alphas {al:?}"), dh_chain(c, t, al)))));
+        // 1 to 8 joints (sin / cos three, two and one joints at a time), random DH tables
+        let random = (1..=8).map(|n| (format!("random, {n} joints"), random_model(n as u64, &"R".repeat(n), Convention::Modified)));
+        for (name, model) in dh.chain(random) {
+            {
+                let n = model.nv();
                 let mut js = fast_joints(&model).unwrap();
                 let post = fold_tool(&mut js, &model.tool_in_body);
-                let tool_sc = tool_sin_cos(&js, 6);
-                // blocks of 4 rows, angles over many turns, one at each right angle
+                let tool_sc = tool_sin_cos(&js, n);
+                // blocks of 4 rows, angles over many turns, right angles in the first row
                 let rows = 4 * 13;
-                let mut qs: Vec<f64> = (0..rows * 6).map(|i| ((i * 7919) % 1000) as f64 * 0.029 - 14.5).collect();
-                qs[..6].copy_from_slice(&[0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::PI, -std::f64::consts::FRAC_PI_2, 0.0, 0.0]);
-                let mut lane = vec![0.0; rows * 16];
-                for (qb, ob) in qs.chunks_exact(24).zip(lane.chunks_exact_mut(64)) {
-                    block_fast::<4, true>(&js, tool_sc, &model.base_xz, &post, 6, qb, ob);
+                let mut qs: Vec<f64> = (0..rows * n).map(|i| ((i * 7919) % 1000) as f64 * 0.029 - 14.5).collect();
+                for (k, q) in qs.iter_mut().take(n).enumerate() {
+                    *q = k as f64 * std::f64::consts::FRAC_PI_2 - 3.0 * std::f64::consts::FRAC_PI_2;
                 }
-                let plan = avx2::Plan::new(&js, tool_sc, &model.base_xz, &post, 6);
+                let mut lane = vec![0.0; rows * 16];
+                for (qb, ob) in qs.chunks_exact(4 * n).zip(lane.chunks_exact_mut(64)) {
+                    block_fast::<4, true>(&js, tool_sc, &model.base_xz, &post, n, qb, ob);
+                }
+                let plan = avx2::Plan::new(&js, tool_sc, &model.base_xz, &post, n);
                 let mut buf = vec![7.0; rows * 16 + 16];
                 let line = (buf.as_ptr() as usize % 64) / 8;
                 for (stream, m) in [false, true].into_iter().flat_map(|s| (0..8).map(move |m| (s, m))) {
@@ -882,7 +897,7 @@ mod tests {
                     buf.fill(7.0);
                     // SAFETY: the CPU has AVX2 and FMA (checked above)
                     assert!(unsafe { plan.run(&qs, &mut buf[off..off + rows * 16], stream) });
-                    let what = format!("{conv:?} tool {tool:?} alphas {alphas:?} stream {stream} line offset {m}");
+                    let what = format!("{name}: stream {stream} line offset {m}");
                     for (e, (a, b)) in buf[off..off + rows * 16].iter().zip(&lane).enumerate() {
                         assert!(a == b && (a.to_bits() == b.to_bits() || *a == 0.0), "{what}: value {e}: {a:e} vs {b:e}");
                     }
