@@ -3,7 +3,9 @@
 //! Each scalar of the pose (R: 9, p: 3) is held as `Lanes<W>`, one configuration per lane, so
 //! every product is one vector instruction; the kernel is compiled by `simd::dispatch!` for
 //! AVX-512 (W = 8), AVX2 + FMA (W = 4) or any CPU (W = 4), picked at run time. DH-like joints take
-//! the fused step `simd::rx_rz`.
+//! the fused step `simd::rx_rz`. At level avx2 the chains of revolute-z joints run the intrinsics
+//! twin `avx2::Plan` (the same values as the lane kernel), which checks the angles as it reads them
+//! and writes large outputs by streaming stores (`Stores`).
 use crate::math::{Mat3, Se3};
 use crate::model::{JointType, Model};
 use crate::simd::{fm, rx_rz, rz, Lanes, Ln};
