@@ -116,8 +116,9 @@ fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
     // faces (i, j, k) and the opposite vertex l
     const FACES: [[usize; 4]; 4] = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
     let vol = (p[1] - p[0]).dot(&(p[2] - p[0]).cross(&(p[3] - p[0])));
-    let scale = (p[1] - p[0]).norm() * (p[2] - p[0]).norm() * (p[3] - p[0]).norm();
-    let flat = vol.abs() <= 1e-12 * scale;
+    // |vol| <= 1e-12 |e1| |e2| |e3|, squared (no square roots)
+    let scale2 = (p[1] - p[0]).norm_squared() * (p[2] - p[0]).norm_squared() * (p[3] - p[0]).norm_squared();
+    let flat = vol * vol <= 1e-24 * scale2;
     let mut best: Option<(f64, [f64; 4])> = None;
     for f in FACES {
         let (a, b, c, d) = (&p[f[0]], &p[f[1]], &p[f[2]], &p[f[3]]);
@@ -214,23 +215,31 @@ pub fn gjk_closer_than(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
     }
 }
 
-/// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t
-fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
-    run_with(a, b, r_ab, p_ab, v0, tol, decide).0
+crate::simd::dispatch! {
+    /// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t (the
+    /// whole loop compiled for the CPU's best level: the hull climbs' rows in AVX2 registers)
+    fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk = run_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `run` at lanes W (unused: the rows are four wide) and fused multiply-adds F
+#[inline(always)]
+fn run_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
+    run_with::<F>(a, b, r_ab, p_ab, v0, tol, decide).0
 }
 
 /// B's support point in A's frame, with A's: a vertex of the Minkowski difference
-#[inline]
-fn cso(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb: &mut u32) -> Vertex {
-    let pa = a.support(d, ha);
-    let pb = p_ab + r_ab * b.support(&(r_ab.tr_mul(&(-d))), hb);
+#[inline(always)]
+fn cso<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb: &mut u32) -> Vertex {
+    let pa = a.support_with::<F>(d, ha);
+    let pb = p_ab + r_ab * b.support_with::<F>(&(r_ab.tr_mul(&(-d))), hb);
     Vertex { w: pa - pb, a: pa, b: pb }
 }
 
 /// GJK, with its last simplex (a tetrahedron holding the origin when the cores overlap)
-fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
+#[inline(always)]
+fn run_with<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
     let (mut ha, mut hb) = (NO_HINT, NO_HINT);
-    let mut support = |d: &Vec3| cso(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
+    let mut support = |d: &Vec3| cso::<F>(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
     let mut vv = f64::INFINITY;
@@ -330,7 +339,18 @@ fn face(w: &[Vertex], v: [usize; 3]) -> Option<Face> {
 /// None where GJK ended on a smaller simplex (touching cores) or the polytope degenerates or
 /// outgrows its buffer: the caller then asks parry.
 pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
-    let (Gjk::Overlapping, s) = run_with(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
+    epa(a, b, r_ab, p_ab, v0, tol)
+}
+
+crate::simd::dispatch! {
+    /// `epa_penetration` compiled for the CPU's best level
+    fn epa(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> = epa_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `epa_penetration` at lanes W (unused) and fused multiply-adds F
+#[inline(always)]
+fn epa_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
+    let (Gjk::Overlapping, s) = run_with::<F>(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
     if s.n != 4 {
         return None;
     }
@@ -355,7 +375,7 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         // the face nearest the origin, and the support point beyond it
         let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;
         let best = faces[k];
-        let x = cso(a, b, r_ab, p_ab, &best.n, &mut ha, &mut hb);
+        let x = cso::<F>(a, b, r_ab, p_ab, &best.n, &mut ha, &mut hb);
         if x.w.dot(&best.n) - best.d <= tol || nw == EPA_VERTICES {
             if nw == EPA_VERTICES && x.w.dot(&best.n) - best.d > tol {
                 return None;

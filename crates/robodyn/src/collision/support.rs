@@ -4,18 +4,30 @@
 //! Everything is in the shape's own frame; `Hull` keeps its vertex graph, so its support point
 //! is found by hill climbing from the last one (coal's way) instead of a scan of every vertex.
 use crate::math::Vec3;
+use crate::simd::{fm, Lanes, Ln};
 
-/// the vertices of a convex hull and their neighbours (the edges of the hull), compressed rows
+/// four neighbours of a hull vertex side by side (structure of arrays, one AVX2 register per
+/// coordinate); a vertex's last row is padded with the vertex itself, which never beats it
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+struct Row {
+    /// the neighbours' coordinates [m]
+    x: Lanes<4>,
+    y: Lanes<4>,
+    z: Lanes<4>,
+    /// their vertex indexes (as f64: exact, and blended in the same registers as the dot products)
+    id: Lanes<4>,
+}
+
+/// the vertices of a convex hull and their neighbours (the edges of the hull), in rows of four
 #[derive(Clone, Debug, PartialEq)]
 pub struct HullGraph {
     /// the hull's vertices, in the shape's frame [m]
     pub points: Vec<Vec3>,
-    /// neighbours of vertex i: `neighbours[first[i]..first[i + 1]]` (first has points + 1 entries)
+    /// rows of vertex i: `rows[first[i]..first[i + 1]]` (first has points + 1 entries)
     first: Vec<u32>,
-    /// vertex indexes
-    neighbours: Vec<u32>,
-    /// the neighbours' points, in the order of `neighbours` (a climb step reads them in a row)
-    neighbour_points: Vec<Vec3>,
+    /// the neighbours of every vertex, four to a row
+    rows: Vec<Row>,
     /// the mean of the vertices (a point inside, GJK's first guess)
     pub centre: Vec3,
     /// the vertex farthest along the centre direction of each cell of a cube map (6 faces of
@@ -27,12 +39,15 @@ pub struct HullGraph {
 const CELLS: usize = 4;
 
 /// the cube map's cell of direction u (u non-zero): face 2 k + s, then row, column
-#[inline]
+#[inline(always)]
 fn cell(u: &Vec3) -> usize {
     let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
     let (k, m) = if ax >= ay && ax >= az { (0, ax) } else if ay >= az { (1, ay) } else { (2, az) };
     let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    let at = |c: f64| (((c / m + 1.0) * 0.5 * CELLS as f64) as usize).min(CELLS - 1);
+    // (c / m + 1) CELLS / 2 with one division
+    let h = 0.5 * CELLS as f64;
+    let s = h / m;
+    let at = |c: f64| ((c * s + h) as usize).min(CELLS - 1);
     let face = 2 * k + usize::from(u[k] < 0.0);
     (face * CELLS + at(u[i])) * CELLS + at(u[j])
 }
@@ -49,30 +64,41 @@ fn cell_direction(c: usize) -> Vec3 {
     u
 }
 
-/// a hint that names no vertex: the climb starts from the extreme vertex along u's largest axis
+/// a hint that names no vertex: the climb starts from the cube map's vertex for u
 pub const NO_HINT: u32 = u32::MAX;
+
+/// u . p as every climb step computes it (the same rounding for a vertex wherever it is read,
+/// so each step strictly increases it and the climb ends)
+#[inline(always)]
+fn dot<const F: bool>(p: &Vec3, u: &Vec3) -> f64 {
+    fm::<f64, F>(p.x, u.x, fm::<f64, F>(p.y, u.y, p.z * u.z))
+}
 
 impl HullGraph {
     /// the graph of `points` with the undirected `edges` (vertex index pairs)
     pub fn new(points: Vec<Vec3>, edges: &[[u32; 2]]) -> HullGraph {
         let n = points.len();
-        let mut count = vec![0u32; n + 1];
+        // each vertex's neighbours
+        let mut adjacent = vec![Vec::new(); n];
         for e in edges {
-            count[e[0] as usize + 1] += 1;
-            count[e[1] as usize + 1] += 1;
+            adjacent[e[0] as usize].push(e[1]);
+            adjacent[e[1] as usize].push(e[0]);
         }
-        for i in 0..n {
-            count[i + 1] += count[i];
-        }
-        let first = count.clone();
-        let mut neighbours = vec![0u32; 2 * edges.len()];
-        let mut at = count;
-        for e in edges {
-            for (from, to) in [(e[0], e[1]), (e[1], e[0])] {
-                neighbours[at[from as usize] as usize] = to;
-                at[from as usize] += 1;
+        // in rows of four, the last padded with the vertex itself
+        let mut first = Vec::with_capacity(n + 1);
+        let mut rows = Vec::new();
+        for (i, nb) in adjacent.iter().enumerate() {
+            first.push(rows.len() as u32);
+            for chunk in nb.chunks(4) {
+                let mut r = Row::default();
+                for k in 0..4 {
+                    let j = chunk.get(k).map_or(i, |&j| j as usize);
+                    (r.x[k], r.y[k], r.z[k], r.id[k]) = (points[j].x, points[j].y, points[j].z, j as f64);
+                }
+                rows.push(r);
             }
         }
+        first.push(rows.len() as u32);
         let centre = points.iter().sum::<Vec3>() / n.max(1) as f64;
         let starts = (0..6 * CELLS * CELLS)
             .map(|c| {
@@ -80,12 +106,11 @@ impl HullGraph {
                 (0..n).max_by(|&i, &j| points[i].dot(&d).total_cmp(&points[j].dot(&d))).unwrap_or(0) as u32
             })
             .collect();
-        let neighbour_points = neighbours.iter().map(|&j| points[j as usize]).collect();
-        HullGraph { points, first, neighbours, neighbour_points, centre, starts }
+        HullGraph { points, first, rows, centre, starts }
     }
 
     /// the climb's start for direction `u` without a hint: the cube map's vertex for u
-    #[inline]
+    #[inline(always)]
     fn start(&self, u: &Vec3) -> usize {
         if !(u.x != 0.0 || u.y != 0.0 || u.z != 0.0) {
             return 0;
@@ -94,26 +119,40 @@ impl HullGraph {
     }
 
     /// the vertex farthest along `u`, climbing from vertex `*hint` (updated; `NO_HINT`: from the
-    /// cube map's vertex for u): on a convex
-    /// polytope a vertex with no better neighbour is the best of all (the simplex method's
-    /// argument), and each step strictly increases u . p, so the climb ends
+    /// cube map's vertex for u): on a convex polytope a vertex with no better neighbour is the
+    /// best of all (the simplex method's argument); each step goes to the best neighbour
     #[inline]
     pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
-        let mut i = if *hint == NO_HINT { self.start(u) } else { *hint as usize };
-        let mut best = self.points[i].dot(u);
+        self.support_with::<false>(u, hint)
+    }
+
+    /// `support` with fused multiply-adds where `F` (the kernels' twin for AVX2 + FMA: the four
+    /// neighbours of a row in one register)
+    #[inline(always)]
+    pub fn support_with<const F: bool>(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
+        let mut i = if *hint == NO_HINT || *hint as usize >= self.points.len() { self.start(u) } else { *hint as usize };
+        let (ux, uy, uz) = (Lanes::<4>::splat(u.x), Lanes::<4>::splat(u.y), Lanes::<4>::splat(u.z));
+        let mut best = dot::<F>(&self.points[i], u);
         loop {
-            let mut next = i;
-            for k in self.first[i] as usize..self.first[i + 1] as usize {
-                let d = self.neighbour_points[k].dot(u);
-                if d > best {
-                    best = d;
-                    next = self.neighbours[k] as usize;
+            // the best of i's neighbours, lane by lane over its rows
+            let (mut m, mut id) = (Lanes::<4>::splat(best), Lanes::<4>::splat(i as f64));
+            for r in &self.rows[self.first[i] as usize..self.first[i + 1] as usize] {
+                let d = fm::<_, F>(r.x, ux, fm::<_, F>(r.y, uy, r.z * uz));
+                id = Lanes(std::array::from_fn(|k| if d[k] > m[k] { r.id[k] } else { id[k] }));
+                m = Lanes(std::array::from_fn(|k| if d[k] > m[k] { d[k] } else { m[k] }));
+            }
+            // then the best lane; none better than i: i is the support vertex
+            let (mut k, mut top) = (0, m[0]);
+            for l in 1..4 {
+                if m[l] > top {
+                    (k, top) = (l, m[l]);
                 }
             }
-            if next == i {
+            if !(top > best) {
                 break;
             }
-            i = next;
+            best = top;
+            i = id[k] as usize;
         }
         *hint = i as u32;
         self.points[i]
@@ -162,6 +201,12 @@ impl Core {
     /// the point of the core farthest along `u` (shape frame); `hint` is the hull's last vertex
     #[inline]
     pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
+        self.support_with::<false>(u, hint)
+    }
+
+    /// `support`, with fused multiply-adds in a hull's climb where `F` (`HullGraph::support_with`)
+    #[inline(always)]
+    pub fn support_with<const F: bool>(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
         match self {
             Core::Point | Core::None => Vec3::zeros(),
             Core::Segment { half_length } => Vec3::new(0.0, 0.0, signed(*half_length, u.z)),
@@ -176,7 +221,7 @@ impl Core {
                 }
             }
             Core::Box { half } => Vec3::new(signed(half.x, u.x), signed(half.y, u.y), signed(half.z, u.z)),
-            Core::Hull(g) => g.support(u, hint),
+            Core::Hull(g) => g.support_with::<F>(u, hint),
         }
     }
 
