@@ -118,8 +118,8 @@ impl HullGraph {
         self.starts[cell(u)] as usize
     }
 
-    /// the vertex farthest along `u`, climbing from vertex `*hint` (updated; `NO_HINT`: from the
-    /// cube map's vertex for u): on a convex polytope a vertex with no better neighbour is the
+    /// the vertex farthest along `u`, climbing from the better of vertex `*hint` (updated;
+    /// `NO_HINT`: none) and the cube map's vertex for u: on a convex polytope a vertex with no better neighbour is the
     /// best of all (the simplex method's argument); each step goes to the best neighbour
     #[inline]
     pub fn support(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
@@ -130,29 +130,37 @@ impl HullGraph {
     /// neighbours of a row in one register)
     #[inline(always)]
     pub fn support_with<const F: bool>(&self, u: &Vec3, hint: &mut u32) -> Vec3 {
-        let mut i = if *hint == NO_HINT || *hint as usize >= self.points.len() { self.start(u) } else { *hint as usize };
-        let (ux, uy, uz) = (Lanes::<4>::splat(u.x), Lanes::<4>::splat(u.y), Lanes::<4>::splat(u.z));
+        // the start: the better of the hint and the cube map's vertex for u (a hint from a far
+        // direction, as EPA's faces give, would climb a long way)
+        let mut i = self.start(u);
         let mut best = dot::<F>(&self.points[i], u);
+        if let Some(p) = self.points.get(*hint as usize) {
+            let d = dot::<F>(p, u);
+            if d > best {
+                (i, best) = (*hint as usize, d);
+            }
+        }
+        let (ux, uy, uz) = (Lanes::<4>::splat(u.x), Lanes::<4>::splat(u.y), Lanes::<4>::splat(u.z));
         loop {
-            // the best of i's neighbours, lane by lane over its rows
-            let (mut m, mut id) = (Lanes::<4>::splat(best), Lanes::<4>::splat(i as f64));
-            for r in &self.rows[self.first[i] as usize..self.first[i + 1] as usize] {
-                let d = fm::<_, F>(r.x, ux, fm::<_, F>(r.y, uy, r.z * uz));
-                id = Lanes(std::array::from_fn(|k| if d[k] > m[k] { r.id[k] } else { id[k] }));
+            // the largest u . p of i's neighbours, lane by lane over its rows (no branch)
+            let rows = &self.rows[self.first[i] as usize..self.first[i + 1] as usize];
+            let row_dot = |r: &Row| fm::<_, F>(r.x, ux, fm::<_, F>(r.y, uy, r.z * uz));
+            let mut m = Lanes::<4>::splat(best);
+            for r in rows {
+                let d = row_dot(r);
                 m = Lanes(std::array::from_fn(|k| if d[k] > m[k] { d[k] } else { m[k] }));
             }
-            // then the best lane; none better than i: i is the support vertex
-            let (mut k, mut top) = (0, m[0]);
-            for l in 1..4 {
-                if m[l] > top {
-                    (k, top) = (l, m[l]);
-                }
-            }
+            let top = m[0].max(m[1]).max(m[2].max(m[3]));
+            // none better than i: i is the support vertex
             if !(top > best) {
                 break;
             }
+            // the neighbour that has it (the same dot products again, bit for bit)
+            i = rows.iter().find_map(|r| {
+                let d = row_dot(r);
+                (0..4).find(|&k| d[k] == top).map(|k| r.id[k] as usize)
+            }).unwrap_or(i);
             best = top;
-            i = id[k] as usize;
         }
         *hint = i as u32;
         self.points[i]
