@@ -19,7 +19,7 @@
 use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
 use crate::collision::cylinder_pair::{cylinder_pair, Cylinder};
 use crate::collision::geometry::GeometryModel;
-use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_distance, Gjk};
+use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_signed, Signed};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
 use crate::collision::support::Core;
 use parry3d_f64::math::Pose;
@@ -223,15 +223,16 @@ fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Re
     }
     let (r_ab, p_ab) = relative(xa, xb);
     let v0 = first_direction(a, xa, b, &r_ab, &p_ab, start);
-    match gjk_distance(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE) {
-        Gjk::Separated { distance, p_a, p_b, .. } => {
+    // EPA in the same run where the cores overlap, except for a sphere (see `penetration`)
+    let sphere = matches!(a.kind, ShapeKind::Sphere { .. }) || matches!(b.kind, ShapeKind::Sphere { .. });
+    match gjk_signed(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE, (!sphere).then_some(EPA_TOLERANCE)) {
+        Signed::Resolved { distance, p_a, p_b, normal: n } => {
             // grow the cores by their radii along the normal (exact for penetration too)
-            let n = (p_b - p_a) / distance;
             let (ma, mb) = (a.margin(), b.margin());
             let world = |p: Vec3| xa.p + xa.r * p;
             Ok(PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n })
         }
-        Gjk::Overlapping => penetration(a, xa, b, xb),
+        Signed::Unresolved => penetration(a, xa, b, xb),
     }
 }
 

@@ -351,6 +351,57 @@ crate::simd::dispatch! {
 #[inline(always)]
 fn epa_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
     let (Gjk::Overlapping, s) = run_with::<F>(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
+    epa_from::<F>(a, b, r_ab, p_ab, &s, tol)
+}
+
+/// the signed distance of two cores (A's frame): GJK, and where the cores overlap EPA from GJK's
+/// last tetrahedron in the same run (no second GJK)
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Signed {
+    /// apart or overlapping: the signed distance (minus the depth for overlapping cores), the
+    /// witness points and the unit normal along which B leaves A (or moves away from it)
+    Resolved {
+        /// [m]
+        distance: f64,
+        /// A's witness point
+        p_a: Vec3,
+        /// B's witness point
+        p_b: Vec3,
+        /// unit normal from A to B
+        normal: Vec3,
+    },
+    /// the cores touch, or EPA could not grow its polytope: the caller asks another method
+    Unresolved,
+}
+
+/// GJK to the duality gap `tol`, then, where the cores overlap and `epa_tol` is given, EPA to
+/// `epa_tol` from GJK's tetrahedron (`gjk_distance` and `epa_penetration` in one run)
+pub fn gjk_signed(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed {
+    signed(a, b, r_ab, p_ab, v0, tol, epa_tol)
+}
+
+crate::simd::dispatch! {
+    /// `gjk_signed` compiled for the CPU's best level
+    fn signed(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed = signed_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `gjk_signed` at lanes W (unused) and fused multiply-adds F
+#[inline(always)]
+fn signed_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed {
+    match run_with::<F>(a, b, r_ab, p_ab, v0, tol, None) {
+        // apart: the normal along the witness points
+        (Gjk::Separated { distance, p_a, p_b, .. }, _) => Signed::Resolved { distance, p_a, p_b, normal: (p_b - p_a) / distance },
+        // overlapping: EPA from the tetrahedron
+        (Gjk::Overlapping, s) => match epa_tol.and_then(|t| epa_from::<F>(a, b, r_ab, p_ab, &s, t)) {
+            Some((depth, p_a, p_b, normal)) => Signed::Resolved { distance: -depth, p_a, p_b, normal },
+            None => Signed::Unresolved,
+        },
+    }
+}
+
+/// EPA from GJK's last simplex `s` (None unless a tetrahedron), stopped at `tol` [m]
+#[inline(always)]
+fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Simplex, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
     if s.n != 4 {
         return None;
     }

@@ -44,10 +44,8 @@ fn cell(u: &Vec3) -> usize {
     let (ax, ay, az) = (u.x.abs(), u.y.abs(), u.z.abs());
     let (k, m) = if ax >= ay && ax >= az { (0, ax) } else if ay >= az { (1, ay) } else { (2, az) };
     let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    // (c / m + 1) CELLS / 2 with one division
-    let h = 0.5 * CELLS as f64;
-    let s = h / m;
-    let at = |c: f64| ((c * s + h) as usize).min(CELLS - 1);
+    // floor((c / m + 1) CELLS / 2) below CELLS, without a division: the cell edges c passes
+    let at = |c: f64| (1..CELLS).filter(|&j| c >= (2.0 * j as f64 / CELLS as f64 - 1.0) * m).count();
     let face = 2 * k + usize::from(u[k] < 0.0);
     (face * CELLS + at(u[i])) * CELLS + at(u[j])
 }
