@@ -206,7 +206,7 @@ fn main() {
         .filter(|&&i| {
             let (k, xa, xb, _) = &cases[i];
             let (a, b) = shapes(*k);
-            (xa.p - xb.p).norm() - a.bounding_radius - b.bounding_radius < 0.0
+            (xa.act(&a.bounding_centre) - xb.act(&b.bounding_centre)).norm() - a.bounding_radius - b.bounding_radius < 0.0
         })
         .count();
     let t_closer = time(free_cases.len().max(1), |j| {

@@ -309,7 +309,7 @@ pub fn in_collision(model: &Model, data: &mut Data, geom: &GeometryModel, q: &[f
     for (k, &(a, b)) in geom.pairs.iter().enumerate() {
         let (oa, ob) = (&geom.objects[a], &geom.objects[b]);
         // the bounding balls first (infinite for a half-space)
-        let gap = (poses[a].p - poses[b].p).norm() - oa.shape.bounding_radius - ob.shape.bounding_radius;
+        let gap = (poses[a].act(&oa.shape.bounding_centre) - poses[b].act(&ob.shape.bounding_centre)).norm() - oa.shape.bounding_radius - ob.shape.bounding_radius;
         if gap >= margin {
             continue;
         }

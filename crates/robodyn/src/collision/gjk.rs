@@ -50,7 +50,7 @@ struct Simplex {
 }
 
 /// weights (1 - t, t) of the closest point of segment [a, b] to the origin
-#[inline]
+#[inline(always)]
 fn segment_weights(a: &Vec3, b: &Vec3) -> [f64; 2] {
     let ab = b - a;
     let t = -a.dot(&ab);
@@ -66,7 +66,7 @@ fn segment_weights(a: &Vec3, b: &Vec3) -> [f64; 2] {
 }
 
 /// barycentric weights of the closest point of triangle abc to the origin (Ericson 5.1.5)
-#[inline]
+#[inline(always)]
 fn triangle_weights(a: &Vec3, b: &Vec3, c: &Vec3) -> [f64; 3] {
     let (ab, ac) = (b - a, c - a);
     // vertex region a
@@ -111,7 +111,7 @@ fn triangle_weights(a: &Vec3, b: &Vec3, c: &Vec3) -> [f64; 3] {
 /// barycentric weights of the closest point of tetrahedron abcd to the origin, None when the
 /// origin is inside (Ericson 5.1.6: the best of the faces whose plane separates the origin from
 /// the opposite vertex; every face for a flat tetrahedron)
-#[inline]
+#[inline(always)]
 fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
     // faces (i, j, k) and the opposite vertex l
     const FACES: [[usize; 4]; 4] = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
@@ -144,7 +144,7 @@ fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
 impl Simplex {
     /// the weights of the closest point of the simplex to the origin and that point (None: the
     /// origin is inside the tetrahedron); the simplex is left as it is
-    #[inline]
+    #[inline(always)]
     fn closest(&self) -> Option<([f64; 4], Vec3)> {
         let w = |k: usize| self.v[k].w;
         let lambda: [f64; 4] = match self.n {
@@ -167,7 +167,7 @@ impl Simplex {
     }
 
     /// keep the vertices of positive weight, with their weights
-    #[inline]
+    #[inline(always)]
     fn keep(&mut self, lambda: &[f64; 4]) {
         let mut kept = 0;
         for k in 0..self.n {
@@ -181,13 +181,13 @@ impl Simplex {
     }
 
     /// true when `w` is (to rounding) one of the vertices
-    #[inline]
+    #[inline(always)]
     fn holds(&self, w: &Vec3) -> bool {
         self.v[..self.n].iter().any(|x| (x.w - w).norm_squared() <= 1e-30 * (1.0 + w.norm_squared()))
     }
 
     /// the witness points on A and B
-    #[inline]
+    #[inline(always)]
     fn witnesses(&self) -> (Vec3, Vec3) {
         let mut pa = Vec3::zeros();
         let mut pb = Vec3::zeros();

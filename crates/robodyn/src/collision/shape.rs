@@ -32,8 +32,10 @@ pub enum ShapeKind {
 pub struct Shape {
     /// kind and sizes
     pub kind: ShapeKind,
-    /// radius of a ball about the shape's origin that holds it (infinite for a half-space)
+    /// radius of a ball about `bounding_centre` that holds it (infinite for a half-space)
     pub bounding_radius: f64,
+    /// the centre of that ball in the shape's frame (the origin, or a hull's box centre)
+    pub bounding_centre: Vec3,
     /// the core (the shape less `margin`) with its support map
     core: Core,
     /// the radius grown around the core [m] (a sphere's, a capsule's; 0 for the others)
@@ -90,7 +92,7 @@ impl Shape {
             // the hull's graph is set by `convex`, which has parry's edges
             ShapeKind::Convex { .. } | ShapeKind::HalfSpace { .. } => (Core::None, 0.0),
         };
-        Shape { kind, bounding_radius, core, margin, parry }
+        Shape { kind, bounding_radius, bounding_centre: Vec3::zeros(), core, margin, parry }
     }
 
     /// the core of the shape (the shape less `margin`) in its frame
@@ -142,11 +144,15 @@ impl Shape {
             detail: format!("{} points span no volume (need at least 4 not in one plane)", points.len()),
         })?;
         let verts: Vec<Vec3> = hull.points().iter().map(|p| nv(*p)).collect();
-        let r = verts.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        // the bounding ball about the centre of the hull's box (a mesh is rarely about its origin)
+        let (lo, hi) = verts.iter().fold((verts[0], verts[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let c = (lo + hi) / 2.0;
+        let r = verts.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
         let edges: Vec<[u32; 2]> = hull.edges().iter().map(|e| e.vertices).collect();
         let graph = HullGraph::new(verts.clone(), &edges);
         let mut s = Shape::new(ShapeKind::Convex { points: verts }, r, Some(SharedShape::new(hull)));
         s.core = Core::Hull(graph);
+        s.bounding_centre = c;
         Ok(s)
     }
 
