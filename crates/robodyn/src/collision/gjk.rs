@@ -528,6 +528,60 @@ mod tests {
         assert!(worst <= 1e-9, "largest duality gap at the end {worst:e}");
     }
 
+    /// a hull of points on an ellipsoid of half axes `s`
+    fn hull(s: [f64; 3], n: usize) -> crate::collision::Shape {
+        let pts: Vec<Vec3> = (0..n)
+            .map(|k| {
+                let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / n as f64).acos());
+                Vec3::new(s[0] * f.sin() * t.cos(), s[1] * f.sin() * t.sin(), s[2] * f.cos())
+            })
+            .collect();
+        crate::collision::Shape::convex(&pts).unwrap()
+    }
+
+    #[test]
+    fn signed_is_gjk_then_epa_at_both_levels() {
+        // hull and box pairs at random poses, apart and overlapping: `gjk_signed` (one run, both
+        // kernels: plain and fused) against `gjk_distance` and `epa_penetration` run apart
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (h1, h2) = (hull([0.12, 0.08, 0.2], 150), hull([0.05, 0.1, 0.07], 100));
+        let bx = Core::Box { half: Vec3::new(0.01, 0.02, 0.03) };
+        let (mut apart, mut deep) = (0, 0);
+        for k in 0..600 {
+            let (a, b) = match k % 3 { 0 => (h1.core(), h2.core()), 1 => (h1.core(), &bx), _ => (&bx, h2.core()) };
+            let r = nalgebra::Rotation3::from_euler_angles(6.3 * rnd(), 6.3 * rnd(), 6.3 * rnd()).into_inner();
+            let p = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 0.3;
+            let v0 = a.centre() - (p + r * b.centre());
+            let want = match gjk_distance(a, b, &r, &p, &v0, 1e-12) {
+                Gjk::Separated { distance, p_a, p_b, .. } => Some((distance, p_a, p_b)),
+                Gjk::Overlapping => epa_penetration(a, b, &r, &p, &v0, 1e-6).map(|(d, pa, pb, _)| (-d, pa, pb)),
+            };
+            for got in [signed_kernel::<4, false>(a, b, &r, &p, &v0, 1e-12, Some(1e-6)), signed_kernel::<4, true>(a, b, &r, &p, &v0, 1e-12, Some(1e-6))] {
+                let (Some((d, pa, pb)), Signed::Resolved { distance, p_a, p_b, normal }) = (want, got) else { panic!("case {k}: {want:?} vs {got:?}") };
+                // the fused kernel rounds differently: within 1e-9 m of the plain one (EPA's
+                // witness points on touching faces are not unique: its depth alone is compared)
+                assert!((distance - d).abs() < 1e-9, "case {k}: {distance} vs {d}");
+                assert!(d < 0.0 || ((p_a - pa).norm() < 1e-6 && (p_b - pb).norm() < 1e-6), "case {k}: witnesses");
+                assert!((normal.norm() - 1.0).abs() < 1e-12);
+                // apart: p_b - p_a = distance n (EPA's witnesses can be off its face's plane, by
+                // 5e-4 m seen: not asserted here)
+                assert!(d < 0.0 || (p_b - p_a - normal * distance).norm() < 1e-12, "case {k}: the normal joins the witnesses");
+            }
+            if d_sign(want) { apart += 1 } else { deep += 1 }
+        }
+        assert!(apart > 60 && deep > 60, "both kinds seen: {apart} apart, {deep} overlapping");
+    }
+
+    fn d_sign(w: Option<(f64, Vec3, Vec3)>) -> bool {
+        w.is_some_and(|(d, _, _)| d > 0.0)
+    }
+
     #[test]
     fn segments_and_points_match_the_closed_form() {
         use crate::collision::closed_form::segment_closest_points;

@@ -211,3 +211,29 @@ fn unit(v: &Vec3) -> Vec3 {
         Vec3::zeros()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hull_off_its_origin_gets_a_tight_bounding_ball() {
+        // points on a ball of radius 0.1 about (1, 2, 0): the ball about the box centre, not
+        // about the origin (radius 2.3 there)
+        let c = Vec3::new(1.0, 2.0, 0.0);
+        let pts: Vec<Vec3> = (0..80)
+            .map(|k| {
+                let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / 80.0).acos());
+                c + Vec3::new(f.sin() * t.cos(), f.sin() * t.sin(), f.cos()) * 0.1
+            })
+            .collect();
+        let s = Shape::convex(&pts).unwrap();
+        assert!((s.bounding_centre - c).norm() < 0.01, "{:?}", s.bounding_centre);
+        assert!(s.bounding_radius < 0.11, "{}", s.bounding_radius);
+        let ShapeKind::Convex { points } = &s.kind else { panic!("a hull") };
+        assert!(points.iter().all(|p| (p - s.bounding_centre).norm() <= s.bounding_radius));
+        // the primitives' balls are about their origin
+        let b = Shape::cuboid(Vec3::new(0.2, 0.4, 0.4)).unwrap();
+        assert!(b.bounding_centre == Vec3::zeros() && (b.bounding_radius - 0.3).abs() < 1e-15);
+    }
+}

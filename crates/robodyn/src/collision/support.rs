@@ -268,6 +268,64 @@ mod tests {
         }
     }
 
+    /// the hull of `pts` as a graph
+    fn graph(pts: &[Vec3]) -> HullGraph {
+        let s = crate::collision::Shape::convex(pts).unwrap();
+        let Core::Hull(g) = s.core() else { panic!("a hull") };
+        g.clone()
+    }
+
+    #[test]
+    fn both_climbs_find_the_scan_best_from_any_hint() {
+        // a cone: its apex has 48 neighbours (12 rows of four), the base vertices 3 or more; the
+        // scalar climb and its fused twin, from every vertex as the hint and from none
+        let mut pts: Vec<Vec3> = (0..48).map(|k| { let t = k as f64 * std::f64::consts::TAU / 48.0; Vec3::new(0.2 * t.cos(), 0.2 * t.sin(), 0.0) }).collect();
+        pts.push(Vec3::new(0.01, -0.02, 0.5));
+        let g = graph(&pts);
+        let apex = g.points.iter().position(|p| p.z > 0.4).unwrap();
+        assert_eq!(g.first[apex + 1] - g.first[apex], 12, "the apex's rows");
+        for k in 0..200 {
+            let u = Vec3::new((k as f64 * 0.37).sin(), (k as f64 * 0.91).cos(), (k as f64 * 0.13).sin() - 0.3);
+            let best = g.points.iter().map(|q| q.dot(&u)).fold(f64::MIN, f64::max);
+            for start in (0..g.points.len() as u32).chain([NO_HINT, 10_000]) {
+                let (mut h0, mut h1) = (start, start);
+                let (p0, p1) = (g.support_with::<false>(&u, &mut h0), g.support_with::<true>(&u, &mut h1));
+                assert!(best - p0.dot(&u) < 1e-15 && best - p1.dot(&u) < 1e-15, "direction {k}, hint {start}");
+                assert_eq!(g.points[h0 as usize], p0, "the hint names the support vertex");
+                assert_eq!(g.points[h1 as usize], p1);
+            }
+        }
+    }
+
+    #[test]
+    fn every_row_holds_the_neighbours_and_pads_with_the_vertex() {
+        let pts: Vec<Vec3> = (0..40).map(|k| { let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / 40.0).acos()); Vec3::new(f.sin() * t.cos(), f.sin() * t.sin(), f.cos()) }).collect();
+        let g = graph(&pts);
+        for i in 0..g.points.len() {
+            let rows = &g.rows[g.first[i] as usize..g.first[i + 1] as usize];
+            let ids: Vec<usize> = rows.iter().flat_map(|r| (0..4).map(|k| r.id[k] as usize)).collect();
+            // 3 or more neighbours on a closed triangulated hull, the padding (i itself) last
+            let n = ids.iter().filter(|&&j| j != i).count();
+            assert!(n >= 3 && ids[n..].iter().all(|&j| j == i) && ids.len() - n < 4, "vertex {i}: {ids:?}");
+            for r in rows {
+                for k in 0..4 {
+                    assert_eq!(Vec3::new(r.x[k], r.y[k], r.z[k]), g.points[r.id[k] as usize]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn cube_map_cells_hold_their_directions() {
+        // the cell of each cell's centre direction is that cell, and a direction's cell start
+        // vertex is the best along that cell's centre
+        for c in 0..6 * CELLS * CELLS {
+            assert_eq!(cell(&(cell_direction(c) * 3.0)), c);
+        }
+        assert_eq!(cell(&Vec3::new(1.0, 1.0, 1.0)), cell(&Vec3::new(2.0, 2.0, 2.0)));
+        assert!(cell(&Vec3::new(1.0, -1.0, 1.0)) < 6 * CELLS * CELLS);
+    }
+
     #[test]
     fn cylinder_and_box_supports() {
         let mut h = 0;
