@@ -170,6 +170,28 @@ def test_convex_hulls_equal_coal():
         assert err.max() < 1e-9 and err.min() > -1e-4
 
 
+def test_convex_hull_penetrations_and_boolean_agree():
+    # the pairs that overlap on panda.urdf's hulls (the hand's finger boxes in link 5): depths by
+    # our EPA (run from GJK's tetrahedron) within EPA's tolerances (1e-6 m each) of coal's; the
+    # boolean check (bounding balls about each hull's box centre, then GJK) says the same as the
+    # distances, with and without a margin
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        robot = load_panda(meshes=True)
+        robot.collision
+    setup = _pin_setup(robot, meshes=True)
+    deep = 0
+    for q in _configs(40, seed=0, spread=0.8):
+        d, *_ = _coal(setup, q)
+        r = robot.distances(q)
+        pen = d < -1e-4
+        deep += pen.sum()
+        assert np.abs(r.distance[pen] - d[pen]).max(initial=0.0) < 2e-6
+        for margin in (0.0, 0.05):
+            assert robot.in_collision(q, margin=margin) == bool((r.distance < margin).any())
+    assert deep > 10
+
+
 def _rot(R):
     """a (4, 4) of a rotation"""
     T = np.eye(4)

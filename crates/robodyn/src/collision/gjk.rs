@@ -243,7 +243,8 @@ fn run_with<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Ve
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
     let mut vv = f64::INFINITY;
-    let mut gap = f64::INFINITY;
+    // the last duality gap as (|v|^2 - v.w, |v|^2)
+    let mut gap = (f64::INFINITY, 1.0);
     let mut it = 0;
     while it < MAX_ITERATIONS {
         it += 1;
@@ -256,9 +257,11 @@ fn run_with<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Ve
             }
         }
         if s.n > 0 {
-            // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance)
-            gap = (vv - v.dot(&x.w)) / vv.sqrt();
-            if gap <= tol {
+            // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance), compared
+            // squared (its square root and division only once, at the end)
+            let num = vv - v.dot(&x.w);
+            gap = (num, vv);
+            if num <= 0.0 || num * num <= tol * tol * vv {
                 break;
             }
         }
@@ -305,7 +308,7 @@ fn run_with<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Ve
         }
     }
     let (p_a, p_b) = s.witnesses();
-    (Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: gap.max(0.0), iterations: it }, s)
+    (Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: (gap.0 / gap.1.sqrt()).max(0.0), iterations: it }, s)
 }
 
 /// EPA's most vertices and faces (a stack buffer; past them the caller falls back to parry)
@@ -322,7 +325,7 @@ struct Face {
 }
 
 /// the face through vertices `v` of `w` (None when it has no area)
-#[inline]
+#[inline(always)]
 fn face(w: &[Vertex], v: [usize; 3]) -> Option<Face> {
     let n = (w[v[1]].w - w[v[0]].w).cross(&(w[v[2]].w - w[v[0]].w));
     let l = n.norm();
@@ -444,7 +447,8 @@ fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Sim
         let mut kept = 0;
         for i in 0..nf {
             let f = faces[i];
-            if f.n.dot(&(x.w - w[f.v[0]].w)) > 0.0 {
+            // (n . (x - w0) > 0 with n . w0 = d: no load of w0)
+            if f.n.dot(&x.w) > f.d {
                 for e in [[f.v[0], f.v[1]], [f.v[1], f.v[2]], [f.v[2], f.v[0]]] {
                     // an edge seen from both of its faces is inside the hole
                     if let Some(j) = (0..nh).find(|&j| horizon[j] == [e[1], e[0]]) {

@@ -36,7 +36,7 @@ pub struct HullGraph {
 }
 
 /// cells per edge of a face of the cube map of climb starts
-const CELLS: usize = 4;
+const CELLS: usize = 8;
 
 /// the cube map's cell of direction u (u non-zero): face 2 k + s, then row, column
 #[inline(always)]
