@@ -96,8 +96,26 @@ def bench(name, robot, setup, qs, free, repeat, batch):
         print(f"  GIL released during a batch: a Python thread ran {gil_free_steps(robot, Q[:10_000]):,} loop steps meanwhile")
 
 
+def dump_hulls(robot, qs, path):
+    """write robot's collision model (URDF path, objects, pairs) and qs with robodyn's distances
+    as text, for `cargo run --release -p robodyn --example hull_timing -- FILE` (where the time
+    goes, in Rust alone)"""
+    core = robot.collision._core
+    num = lambda v: " ".join(repr(float(x)) for x in np.ravel(v))  # noqa: E731
+    from robodyn.collision.example_robot_data import panda_description
+    with open(path, "w") as f:
+        f.write(f"{panda_description() / 'urdf' / 'panda.urdf'}\n{len(core.shapes)}\n")
+        for (kind, sizes, pts), body, pose in zip(core.shapes, core.bodies, core.placements):
+            f.write(f"{kind} {-1 if body is None else body} {len(pts)} {num(pose)} {num(sizes)}\n")
+            f.writelines(num(p) + "\n" for p in pts)
+        f.write(f"{len(core.pairs)}\n" + "".join(f"{a} {b}\n" for a, b in core.pairs) + f"{len(qs)}\n")
+        for q in qs:
+            f.write(num(q) + "\n" + num(robot.distances(q).distance) + "\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dump-hulls", metavar="FILE", help="write the hull model and 200 configurations for the hull_timing example, then stop")
     ap.add_argument("--quick", action="store_true", help="fewer configurations and repeats, batch of 10,000")
     ap.add_argument("--repeat", type=int, default=5)
     a = ap.parse_args()
@@ -105,6 +123,14 @@ def main():
     n_q, repeat, batch = (50, 3, 10_000) if a.quick else (200, a.repeat, 100_000)
     print(f"CPU: {os.cpu_count()} cores; load (uptime): {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f} {os.getloadavg()[2]:.2f}")
     rng = np.random.default_rng(0)
+    if a.dump_hulls:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            hull = load_panda(meshes=True)
+            hull.collision
+        qs = rng.uniform(-1, 1, (200, 9)) * 0.8
+        qs[:, 7:] = 0.02
+        return dump_hulls(hull, qs, a.dump_hulls)
     robot = load_panda()
     qs = rng.uniform(-1, 1, (n_q, 9)) * 0.8
     qs[:, 7:] = 0.02

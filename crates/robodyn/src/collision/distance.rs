@@ -12,7 +12,8 @@
 //! - the rest (and those cylinder pairs whose closest points are on a rim or an end face): our
 //!   GJK on the cores (`gjk`), to a duality gap of 1e-12 m, so far pairs get their exact
 //!   distance too (no cut-off), started from the capsules' closest points where there are some;
-//! - cores that overlap: our EPA (`gjk::epa_penetration`) for the penetration depth, to 1e-6 m
+//! - cores that overlap: our EPA from GJK's tetrahedron in the same run (`gjk::gjk_signed`) for
+//!   the penetration depth, to 1e-6 m
 //!   (parry3d-f64's `query::contact` where GJK ended on touching cores or EPA's polytope
 //!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
 //!   point.
