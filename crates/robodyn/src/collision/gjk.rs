@@ -434,10 +434,20 @@ fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Sim
             if nw == EPA_VERTICES && x.w.dot(&best.n) - best.d > tol {
                 return None;
             }
-            // the origin's projection on that face, in barycentric weights
-            let l = triangle_weights(&(w[best.v[0]].w - best.n * best.d), &(w[best.v[1]].w - best.n * best.d), &(w[best.v[2]].w - best.n * best.d));
-            let pa: Vec3 = (0..3).map(|i| w[best.v[i]].a * l[i]).sum();
-            let pb: Vec3 = (0..3).map(|i| w[best.v[i]].b * l[i]).sum();
+            // the origin's projection on that face's plane, in barycentric weights of the face,
+            // or of a coplanar one that holds it (a flat facet of A - B is several triangles)
+            let foot = best.n * best.d;
+            let mut pick = (f64::INFINITY, best, [1.0, 0.0, 0.0]);
+            for f in faces[..nf].iter().filter(|f| f.d <= best.d + COPLANAR && f.n.dot(&best.n) >= 1.0 - COPLANAR) {
+                let l = triangle_weights(&(w[f.v[0]].w - foot), &(w[f.v[1]].w - foot), &(w[f.v[2]].w - foot));
+                let off = ((0..3).map(|i| w[f.v[i]].w * l[i]).sum::<Vec3>() - foot).norm_squared();
+                if off < pick.0 {
+                    pick = (off, *f, l);
+                }
+            }
+            let (_, f, l) = pick;
+            let pa: Vec3 = (0..3).map(|i| w[f.v[i]].a * l[i]).sum();
+            let pb: Vec3 = (0..3).map(|i| w[f.v[i]].b * l[i]).sum();
             return Some((best.d.max(0.0), pa, pb, best.n));
         }
         // the faces the new point sees go; the edges between a gone face and a kept one (the
@@ -447,7 +457,8 @@ fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Sim
         let mut kept = 0;
         for i in 0..nf {
             let f = faces[i];
-            // (n . (x - w0) > 0 with n . w0 = d: no load of w0)
+            // (n . (x - w0) > 0 with n . w0 = d: no load of w0; a face that x is in the plane
+            // of, to rounding, stays: removing it alone would leave a hole with a broken rim)
             if f.n.dot(&x.w) > f.d {
                 for e in [[f.v[0], f.v[1]], [f.v[1], f.v[2]], [f.v[2], f.v[0]]] {
                     // an edge seen from both of its faces is inside the hole
@@ -476,6 +487,10 @@ fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Sim
     }
     None
 }
+
+/// faces of EPA's polytope this close [m] to the nearest one's plane (offset and normal) are
+/// taken as coplanar with it
+const COPLANAR: f64 = 1e-12;
 
 /// GJK's tolerance when it only has to find the tetrahedron for EPA
 const GJK_FOR_EPA: f64 = 1e-12;
@@ -573,9 +588,10 @@ mod tests {
                 assert!((distance - d).abs() < 1e-9, "case {k}: {distance} vs {d}");
                 assert!(d < 0.0 || ((p_a - pa).norm() < 1e-6 && (p_b - pb).norm() < 1e-6), "case {k}: witnesses");
                 assert!((normal.norm() - 1.0).abs() < 1e-12);
-                // apart: p_b - p_a = distance n (EPA's witnesses can be off its face's plane, by
-                // 5e-4 m seen: not asserted here)
-                assert!(d < 0.0 || (p_b - p_a - normal * distance).norm() < 1e-12, "case {k}: the normal joins the witnesses");
+                // p_b - p_a = distance n, apart and overlapping (EPA's witnesses were up to 1.2e-2 m
+                // off that line here when the nearest face was one of several coplanar triangles
+                // and the origin's projection lay in another)
+                assert!((p_b - p_a - normal * distance).norm() < 1e-9, "case {k}: the normal joins the witnesses: {:e}", (p_b - p_a - normal * distance).norm());
             }
             if d_sign(want) { apart += 1 } else { deep += 1 }
         }
