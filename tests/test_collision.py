@@ -171,10 +171,11 @@ def test_convex_hulls_equal_coal():
 
 
 def test_convex_hull_penetrations_and_boolean_agree():
-    # the pairs that overlap on panda.urdf's hulls (the hand's finger boxes in link 5): depths by
-    # our EPA (run from GJK's tetrahedron) within EPA's tolerances (1e-6 m each) of coal's; the
-    # boolean check (bounding balls about each hull's box centre, then GJK) says the same as the
-    # distances, with and without a margin
+    # the pairs that overlap on panda.urdf's hulls (the hand's finger boxes in link 5): depths,
+    # witness points and normals by our EPA (run from GJK's tetrahedron) within EPA's tolerances
+    # (1e-6 m each) of coal's, p_b - p_a = d n (witnesses were 2.3e-3 m off where the nearest
+    # face was one of a flat facet's triangles); the boolean check (bounding balls about each
+    # hull's box centre, then GJK) says the same as the distances, with and without a margin
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         robot = load_panda(meshes=True)
@@ -182,11 +183,15 @@ def test_convex_hull_penetrations_and_boolean_agree():
     setup = _pin_setup(robot, meshes=True)
     deep = 0
     for q in _configs(40, seed=0, spread=0.8):
-        d, *_ = _coal(setup, q)
+        d, pa, pb, n = _coal(setup, q)
         r = robot.distances(q)
         pen = d < -1e-4
         deep += pen.sum()
         assert np.abs(r.distance[pen] - d[pen]).max(initial=0.0) < 2e-6
+        for mine, coal in ((r.point_a, pa), (r.point_b, pb), (r.normal, n)):
+            assert np.linalg.norm(mine[pen] - coal[pen], axis=-1).max(initial=0.0) < 2e-6
+        gap = r.point_b - r.point_a - r.distance[:, None] * r.normal
+        assert np.linalg.norm(gap, axis=-1).max() < 1e-9
         for margin in (0.0, 0.05):
             assert robot.in_collision(q, margin=margin) == bool((r.distance < margin).any())
     assert deep > 10
