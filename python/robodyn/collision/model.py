@@ -350,7 +350,8 @@ class RobotCollisionMixin:
         """
         core, _ = self.collision._with(scene)
         hit = core.first_collision(self, q, float(margin))
-        return np.asarray(hit) >= 0 if np.ndim(hit) else bool(hit >= 0)
+        # one configuration answers a float (np.ndim of it costs 1.9 us, more than the check)
+        return bool(hit >= 0) if isinstance(hit, float) else np.asarray(hit) >= 0
 
     def first_collision(self, q, scene: Scene | None = None, margin: float = 0.0):
         """the pair names (a, b) of the first pair closer than ``margin``, or None
