@@ -12,14 +12,15 @@
 //! - the rest (and those cylinder pairs whose closest points are on a rim or an end face): our
 //!   GJK on the cores (`gjk`), to a duality gap of 1e-12 m, so far pairs get their exact
 //!   distance too (no cut-off), started from the capsules' closest points where there are some;
-//! - cores that overlap: our EPA (`gjk::epa_penetration`) for the penetration depth, to 1e-6 m
+//! - cores that overlap: our EPA from GJK's tetrahedron in the same run (`gjk::gjk_signed`) for
+//!   the penetration depth, to 1e-6 m
 //!   (parry3d-f64's `query::contact` where GJK ended on touching cores or EPA's polytope
 //!   degenerates), or for a sphere whose centre is inside a hull that centre's nearest boundary
 //!   point.
 use crate::collision::closed_form::{any_normal, box_boundary_point, cylinder_boundary_point, swept_balls};
 use crate::collision::cylinder_pair::{cylinder_pair, Cylinder};
 use crate::collision::geometry::GeometryModel;
-use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_distance, Gjk};
+use crate::collision::gjk::{epa_penetration, gjk_closer_than, gjk_signed, Signed};
 use crate::collision::shape::{gv, nv, Shape, ShapeKind};
 use crate::collision::support::Core;
 use parry3d_f64::math::Pose;
@@ -228,15 +229,16 @@ fn gjk_pair(a: &Shape, xa: &Se3, b: &Shape, xb: &Se3, start: Option<Vec3>) -> Re
     }
     let (r_ab, p_ab) = relative(xa, xb);
     let v0 = first_direction(a, xa, b, &r_ab, &p_ab, start);
-    match gjk_distance(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE) {
-        Gjk::Separated { distance, p_a, p_b, .. } => {
+    // EPA in the same run where the cores overlap, except for a sphere (see `penetration`)
+    let sphere = matches!(a.kind, ShapeKind::Sphere { .. }) || matches!(b.kind, ShapeKind::Sphere { .. });
+    match gjk_signed(a.core(), b.core(), &r_ab, &p_ab, &v0, GJK_TOLERANCE, (!sphere).then_some(EPA_TOLERANCE)) {
+        Signed::Resolved { distance, p_a, p_b, normal: n } => {
             // grow the cores by their radii along the normal (exact for penetration too)
-            let n = (p_b - p_a) / distance;
             let (ma, mb) = (a.margin(), b.margin());
             let world = |p: Vec3| xa.p + xa.r * p;
             Ok(PairDistance { distance: distance - ma - mb, p_a: world(p_a + n * ma), p_b: world(p_b - n * mb), normal: xa.r * n })
         }
-        Gjk::Overlapping => penetration(a, xa, b, xb),
+        Signed::Unresolved => penetration(a, xa, b, xb),
     }
 }
 
@@ -319,7 +321,7 @@ pub fn in_collision(model: &Model, data: &mut Data, geom: &GeometryModel, q: &[f
     for (k, &(a, b)) in geom.pairs.iter().enumerate() {
         let (oa, ob) = (&geom.objects[a], &geom.objects[b]);
         // the bounding balls first (infinite for a half-space)
-        let gap = (poses[a].p - poses[b].p).norm() - oa.shape.bounding_radius - ob.shape.bounding_radius;
+        let gap = (poses[a].act(&oa.shape.bounding_centre) - poses[b].act(&ob.shape.bounding_centre)).norm() - oa.shape.bounding_radius - ob.shape.bounding_radius;
         if gap >= margin {
             continue;
         }

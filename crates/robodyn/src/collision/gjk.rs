@@ -50,7 +50,7 @@ struct Simplex {
 }
 
 /// weights (1 - t, t) of the closest point of segment [a, b] to the origin
-#[inline]
+#[inline(always)]
 fn segment_weights(a: &Vec3, b: &Vec3) -> [f64; 2] {
     let ab = b - a;
     let t = -a.dot(&ab);
@@ -66,7 +66,7 @@ fn segment_weights(a: &Vec3, b: &Vec3) -> [f64; 2] {
 }
 
 /// barycentric weights of the closest point of triangle abc to the origin (Ericson 5.1.5)
-#[inline]
+#[inline(always)]
 fn triangle_weights(a: &Vec3, b: &Vec3, c: &Vec3) -> [f64; 3] {
     let (ab, ac) = (b - a, c - a);
     // vertex region a
@@ -111,13 +111,14 @@ fn triangle_weights(a: &Vec3, b: &Vec3, c: &Vec3) -> [f64; 3] {
 /// barycentric weights of the closest point of tetrahedron abcd to the origin, None when the
 /// origin is inside (Ericson 5.1.6: the best of the faces whose plane separates the origin from
 /// the opposite vertex; every face for a flat tetrahedron)
-#[inline]
+#[inline(always)]
 fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
     // faces (i, j, k) and the opposite vertex l
     const FACES: [[usize; 4]; 4] = [[0, 1, 2, 3], [0, 2, 3, 1], [0, 3, 1, 2], [1, 3, 2, 0]];
     let vol = (p[1] - p[0]).dot(&(p[2] - p[0]).cross(&(p[3] - p[0])));
-    let scale = (p[1] - p[0]).norm() * (p[2] - p[0]).norm() * (p[3] - p[0]).norm();
-    let flat = vol.abs() <= 1e-12 * scale;
+    // |vol| <= 1e-12 |e1| |e2| |e3|, squared (no square roots)
+    let scale2 = (p[1] - p[0]).norm_squared() * (p[2] - p[0]).norm_squared() * (p[3] - p[0]).norm_squared();
+    let flat = vol * vol <= 1e-24 * scale2;
     let mut best: Option<(f64, [f64; 4])> = None;
     for f in FACES {
         let (a, b, c, d) = (&p[f[0]], &p[f[1]], &p[f[2]], &p[f[3]]);
@@ -143,7 +144,7 @@ fn tetrahedron_weights(p: &[Vec3; 4]) -> Option<[f64; 4]> {
 impl Simplex {
     /// the weights of the closest point of the simplex to the origin and that point (None: the
     /// origin is inside the tetrahedron); the simplex is left as it is
-    #[inline]
+    #[inline(always)]
     fn closest(&self) -> Option<([f64; 4], Vec3)> {
         let w = |k: usize| self.v[k].w;
         let lambda: [f64; 4] = match self.n {
@@ -166,7 +167,7 @@ impl Simplex {
     }
 
     /// keep the vertices of positive weight, with their weights
-    #[inline]
+    #[inline(always)]
     fn keep(&mut self, lambda: &[f64; 4]) {
         let mut kept = 0;
         for k in 0..self.n {
@@ -180,13 +181,13 @@ impl Simplex {
     }
 
     /// true when `w` is (to rounding) one of the vertices
-    #[inline]
+    #[inline(always)]
     fn holds(&self, w: &Vec3) -> bool {
         self.v[..self.n].iter().any(|x| (x.w - w).norm_squared() <= 1e-30 * (1.0 + w.norm_squared()))
     }
 
     /// the witness points on A and B
-    #[inline]
+    #[inline(always)]
     fn witnesses(&self) -> (Vec3, Vec3) {
         let mut pa = Vec3::zeros();
         let mut pb = Vec3::zeros();
@@ -214,27 +215,36 @@ pub fn gjk_closer_than(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
     }
 }
 
-/// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t
-fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
-    run_with(a, b, r_ab, p_ab, v0, tol, decide).0
+crate::simd::dispatch! {
+    /// GJK; with `decide` = Some(t) it returns once the distance is known to be >= t or < t (the
+    /// whole loop compiled for the CPU's best level: the hull climbs' rows in AVX2 registers)
+    fn run(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk = run_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `run` at lanes W (unused: the rows are four wide) and fused multiply-adds F
+#[inline(always)]
+fn run_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> Gjk {
+    run_with::<F>(a, b, r_ab, p_ab, v0, tol, decide).0
 }
 
 /// B's support point in A's frame, with A's: a vertex of the Minkowski difference
-#[inline]
-fn cso(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb: &mut u32) -> Vertex {
-    let pa = a.support(d, ha);
-    let pb = p_ab + r_ab * b.support(&(r_ab.tr_mul(&(-d))), hb);
+#[inline(always)]
+fn cso<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, d: &Vec3, ha: &mut u32, hb: &mut u32) -> Vertex {
+    let pa = a.support_with::<F>(d, ha);
+    let pb = p_ab + r_ab * b.support_with::<F>(&(r_ab.tr_mul(&(-d))), hb);
     Vertex { w: pa - pb, a: pa, b: pb }
 }
 
 /// GJK, with its last simplex (a tetrahedron holding the origin when the cores overlap)
-fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
+#[inline(always)]
+fn run_with<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, decide: Option<f64>) -> (Gjk, Simplex) {
     let (mut ha, mut hb) = (NO_HINT, NO_HINT);
-    let mut support = |d: &Vec3| cso(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
+    let mut support = |d: &Vec3| cso::<F>(a, b, r_ab, p_ab, d, &mut ha, &mut hb);
     let mut s = Simplex::default();
     let mut v = if v0.norm_squared() > 0.0 { *v0 } else { Vec3::x() };
     let mut vv = f64::INFINITY;
-    let mut gap = f64::INFINITY;
+    // the last duality gap as (|v|^2 - v.w, |v|^2)
+    let mut gap = (f64::INFINITY, 1.0);
     let mut it = 0;
     while it < MAX_ITERATIONS {
         it += 1;
@@ -247,9 +257,11 @@ fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, d
             }
         }
         if s.n > 0 {
-            // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance)
-            gap = (vv - v.dot(&x.w)) / vv.sqrt();
-            if gap <= tol {
+            // the duality gap |v| - v.w/|v| (upper minus lower bound of the distance), compared
+            // squared (its square root and division only once, at the end)
+            let num = vv - v.dot(&x.w);
+            gap = (num, vv);
+            if num <= 0.0 || num * num <= tol * tol * vv {
                 break;
             }
         }
@@ -296,7 +308,7 @@ fn run_with(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, d
         }
     }
     let (p_a, p_b) = s.witnesses();
-    (Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: gap.max(0.0), iterations: it }, s)
+    (Gjk::Separated { distance: vv.sqrt(), p_a, p_b, gap: (gap.0 / gap.1.sqrt()).max(0.0), iterations: it }, s)
 }
 
 /// EPA's most vertices and faces (a stack buffer; past them the caller falls back to parry)
@@ -313,7 +325,7 @@ struct Face {
 }
 
 /// the face through vertices `v` of `w` (None when it has no area)
-#[inline]
+#[inline(always)]
 fn face(w: &[Vertex], v: [usize; 3]) -> Option<Face> {
     let n = (w[v[1]].w - w[v[0]].w).cross(&(w[v[2]].w - w[v[0]].w));
     let l = n.norm();
@@ -330,7 +342,69 @@ fn face(w: &[Vertex], v: [usize; 3]) -> Option<Face> {
 /// None where GJK ended on a smaller simplex (touching cores) or the polytope degenerates or
 /// outgrows its buffer: the caller then asks parry.
 pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
-    let (Gjk::Overlapping, s) = run_with(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
+    epa(a, b, r_ab, p_ab, v0, tol)
+}
+
+crate::simd::dispatch! {
+    /// `epa_penetration` compiled for the CPU's best level
+    fn epa(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> = epa_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `epa_penetration` at lanes W (unused) and fused multiply-adds F
+#[inline(always)]
+fn epa_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
+    let (Gjk::Overlapping, s) = run_with::<F>(a, b, r_ab, p_ab, v0, GJK_FOR_EPA, None) else { return None };
+    epa_from::<F>(a, b, r_ab, p_ab, &s, tol)
+}
+
+/// the signed distance of two cores (A's frame): GJK, and where the cores overlap EPA from GJK's
+/// last tetrahedron in the same run (no second GJK)
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Signed {
+    /// apart or overlapping: the signed distance (minus the depth for overlapping cores), the
+    /// witness points and the unit normal along which B leaves A (or moves away from it)
+    Resolved {
+        /// [m]
+        distance: f64,
+        /// A's witness point
+        p_a: Vec3,
+        /// B's witness point
+        p_b: Vec3,
+        /// unit normal from A to B
+        normal: Vec3,
+    },
+    /// the cores touch, or EPA could not grow its polytope: the caller asks another method
+    Unresolved,
+}
+
+/// GJK to the duality gap `tol`, then, where the cores overlap and `epa_tol` is given, EPA to
+/// `epa_tol` from GJK's tetrahedron (`gjk_distance` and `epa_penetration` in one run)
+pub fn gjk_signed(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed {
+    signed(a, b, r_ab, p_ab, v0, tol, epa_tol)
+}
+
+crate::simd::dispatch! {
+    /// `gjk_signed` compiled for the CPU's best level
+    fn signed(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed = signed_kernel, max = crate::simd::Level::Avx2
+}
+
+/// `gjk_signed` at lanes W (unused) and fused multiply-adds F
+#[inline(always)]
+fn signed_kernel<const W: usize, const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, tol: f64, epa_tol: Option<f64>) -> Signed {
+    match run_with::<F>(a, b, r_ab, p_ab, v0, tol, None) {
+        // apart: the normal along the witness points
+        (Gjk::Separated { distance, p_a, p_b, .. }, _) => Signed::Resolved { distance, p_a, p_b, normal: (p_b - p_a) / distance },
+        // overlapping: EPA from the tetrahedron
+        (Gjk::Overlapping, s) => match epa_tol.and_then(|t| epa_from::<F>(a, b, r_ab, p_ab, &s, t)) {
+            Some((depth, p_a, p_b, normal)) => Signed::Resolved { distance: -depth, p_a, p_b, normal },
+            None => Signed::Unresolved,
+        },
+    }
+}
+
+/// EPA from GJK's last simplex `s` (None unless a tetrahedron), stopped at `tol` [m]
+#[inline(always)]
+fn epa_from<const F: bool>(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, s: &Simplex, tol: f64) -> Option<(f64, Vec3, Vec3, Vec3)> {
     if s.n != 4 {
         return None;
     }
@@ -355,15 +429,25 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         // the face nearest the origin, and the support point beyond it
         let k = (0..nf).min_by(|&i, &j| faces[i].d.total_cmp(&faces[j].d))?;
         let best = faces[k];
-        let x = cso(a, b, r_ab, p_ab, &best.n, &mut ha, &mut hb);
+        let x = cso::<F>(a, b, r_ab, p_ab, &best.n, &mut ha, &mut hb);
         if x.w.dot(&best.n) - best.d <= tol || nw == EPA_VERTICES {
             if nw == EPA_VERTICES && x.w.dot(&best.n) - best.d > tol {
                 return None;
             }
-            // the origin's projection on that face, in barycentric weights
-            let l = triangle_weights(&(w[best.v[0]].w - best.n * best.d), &(w[best.v[1]].w - best.n * best.d), &(w[best.v[2]].w - best.n * best.d));
-            let pa: Vec3 = (0..3).map(|i| w[best.v[i]].a * l[i]).sum();
-            let pb: Vec3 = (0..3).map(|i| w[best.v[i]].b * l[i]).sum();
+            // the origin's projection on that face's plane, in barycentric weights of the face,
+            // or of a coplanar one that holds it (a flat facet of A - B is several triangles)
+            let foot = best.n * best.d;
+            let mut pick = (f64::INFINITY, best, [1.0, 0.0, 0.0]);
+            for f in faces[..nf].iter().filter(|f| f.d <= best.d + COPLANAR && f.n.dot(&best.n) >= 1.0 - COPLANAR) {
+                let l = triangle_weights(&(w[f.v[0]].w - foot), &(w[f.v[1]].w - foot), &(w[f.v[2]].w - foot));
+                let off = ((0..3).map(|i| w[f.v[i]].w * l[i]).sum::<Vec3>() - foot).norm_squared();
+                if off < pick.0 {
+                    pick = (off, *f, l);
+                }
+            }
+            let (_, f, l) = pick;
+            let pa: Vec3 = (0..3).map(|i| w[f.v[i]].a * l[i]).sum();
+            let pb: Vec3 = (0..3).map(|i| w[f.v[i]].b * l[i]).sum();
             return Some((best.d.max(0.0), pa, pb, best.n));
         }
         // the faces the new point sees go; the edges between a gone face and a kept one (the
@@ -373,7 +457,9 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
         let mut kept = 0;
         for i in 0..nf {
             let f = faces[i];
-            if f.n.dot(&(x.w - w[f.v[0]].w)) > 0.0 {
+            // (n . (x - w0) > 0 with n . w0 = d: no load of w0; a face that x is in the plane
+            // of, to rounding, stays: removing it alone would leave a hole with a broken rim)
+            if f.n.dot(&x.w) > f.d {
                 for e in [[f.v[0], f.v[1]], [f.v[1], f.v[2]], [f.v[2], f.v[0]]] {
                     // an edge seen from both of its faces is inside the hole
                     if let Some(j) = (0..nh).find(|&j| horizon[j] == [e[1], e[0]]) {
@@ -401,6 +487,10 @@ pub fn epa_penetration(a: &Core, b: &Core, r_ab: &Mat3, p_ab: &Vec3, v0: &Vec3, 
     }
     None
 }
+
+/// faces of EPA's polytope this close [m] to the nearest one's plane (offset and normal) are
+/// taken as coplanar with it
+const COPLANAR: f64 = 1e-12;
 
 /// GJK's tolerance when it only has to find the tetrahedron for EPA
 const GJK_FOR_EPA: f64 = 1e-12;
@@ -455,6 +545,61 @@ mod tests {
             }
         }
         assert!(worst <= 1e-9, "largest duality gap at the end {worst:e}");
+    }
+
+    /// a hull of points on an ellipsoid of half axes `s`
+    fn hull(s: [f64; 3], n: usize) -> crate::collision::Shape {
+        let pts: Vec<Vec3> = (0..n)
+            .map(|k| {
+                let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / n as f64).acos());
+                Vec3::new(s[0] * f.sin() * t.cos(), s[1] * f.sin() * t.sin(), s[2] * f.cos())
+            })
+            .collect();
+        crate::collision::Shape::convex(&pts).unwrap()
+    }
+
+    #[test]
+    fn signed_is_gjk_then_epa_at_both_levels() {
+        // hull and box pairs at random poses, apart and overlapping: `gjk_signed` (one run, both
+        // kernels: plain and fused) against `gjk_distance` and `epa_penetration` run apart
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rnd = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (h1, h2) = (hull([0.12, 0.08, 0.2], 150), hull([0.05, 0.1, 0.07], 100));
+        let bx = Core::Box { half: Vec3::new(0.01, 0.02, 0.03) };
+        let (mut apart, mut deep) = (0, 0);
+        for k in 0..600 {
+            let (a, b) = match k % 3 { 0 => (h1.core(), h2.core()), 1 => (h1.core(), &bx), _ => (&bx, h2.core()) };
+            let r = nalgebra::Rotation3::from_euler_angles(6.3 * rnd(), 6.3 * rnd(), 6.3 * rnd()).into_inner();
+            let p = Vec3::new(rnd() - 0.5, rnd() - 0.5, rnd() - 0.5) * 0.3;
+            let v0 = a.centre() - (p + r * b.centre());
+            let want = match gjk_distance(a, b, &r, &p, &v0, 1e-12) {
+                Gjk::Separated { distance, p_a, p_b, .. } => Some((distance, p_a, p_b)),
+                Gjk::Overlapping => epa_penetration(a, b, &r, &p, &v0, 1e-6).map(|(d, pa, pb, _)| (-d, pa, pb)),
+            };
+            for got in [signed_kernel::<4, false>(a, b, &r, &p, &v0, 1e-12, Some(1e-6)), signed_kernel::<4, true>(a, b, &r, &p, &v0, 1e-12, Some(1e-6))] {
+                let (Some((d, pa, pb)), Signed::Resolved { distance, p_a, p_b, normal }) = (want, got) else { panic!("case {k}: {want:?} vs {got:?}") };
+                // the fused kernel rounds differently: within 1e-9 m of the plain one (EPA's
+                // witness points on touching faces are not unique: its depth alone is compared)
+                assert!((distance - d).abs() < 1e-9, "case {k}: {distance} vs {d}");
+                assert!(d < 0.0 || ((p_a - pa).norm() < 1e-6 && (p_b - pb).norm() < 1e-6), "case {k}: witnesses");
+                assert!((normal.norm() - 1.0).abs() < 1e-12);
+                // p_b - p_a = distance n, apart and overlapping (EPA's witnesses were up to 1.2e-2 m
+                // off that line here when the nearest face was one of several coplanar triangles
+                // and the origin's projection lay in another)
+                assert!((p_b - p_a - normal * distance).norm() < 1e-9, "case {k}: the normal joins the witnesses: {:e}", (p_b - p_a - normal * distance).norm());
+            }
+            if d_sign(want) { apart += 1 } else { deep += 1 }
+        }
+        assert!(apart > 60 && deep > 60, "both kinds seen: {apart} apart, {deep} overlapping");
+    }
+
+    fn d_sign(w: Option<(f64, Vec3, Vec3)>) -> bool {
+        w.is_some_and(|(d, _, _)| d > 0.0)
     }
 
     #[test]

@@ -32,8 +32,10 @@ pub enum ShapeKind {
 pub struct Shape {
     /// kind and sizes
     pub kind: ShapeKind,
-    /// radius of a ball about the shape's origin that holds it (infinite for a half-space)
+    /// radius of a ball about `bounding_centre` that holds it (infinite for a half-space)
     pub bounding_radius: f64,
+    /// the centre of that ball in the shape's frame (the origin, or a hull's box centre)
+    pub bounding_centre: Vec3,
     /// the core (the shape less `margin`) with its support map
     core: Core,
     /// the radius grown around the core [m] (a sphere's, a capsule's; 0 for the others)
@@ -90,7 +92,7 @@ impl Shape {
             // the hull's graph is set by `convex`, which has parry's edges
             ShapeKind::Convex { .. } | ShapeKind::HalfSpace { .. } => (Core::None, 0.0),
         };
-        Shape { kind, bounding_radius, core, margin, parry }
+        Shape { kind, bounding_radius, bounding_centre: Vec3::zeros(), core, margin, parry }
     }
 
     /// the core of the shape (the shape less `margin`) in its frame
@@ -142,11 +144,15 @@ impl Shape {
             detail: format!("{} points span no volume (need at least 4 not in one plane)", points.len()),
         })?;
         let verts: Vec<Vec3> = hull.points().iter().map(|p| nv(*p)).collect();
-        let r = verts.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        // the bounding ball about the centre of the hull's box (a mesh is rarely about its origin)
+        let (lo, hi) = verts.iter().fold((verts[0], verts[0]), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+        let c = (lo + hi) / 2.0;
+        let r = verts.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
         let edges: Vec<[u32; 2]> = hull.edges().iter().map(|e| e.vertices).collect();
         let graph = HullGraph::new(verts.clone(), &edges);
         let mut s = Shape::new(ShapeKind::Convex { points: verts }, r, Some(SharedShape::new(hull)));
         s.core = Core::Hull(graph);
+        s.bounding_centre = c;
         Ok(s)
     }
 
@@ -203,5 +209,31 @@ fn unit(v: &Vec3) -> Vec3 {
         v / l
     } else {
         Vec3::zeros()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hull_off_its_origin_gets_a_tight_bounding_ball() {
+        // points on a ball of radius 0.1 about (1, 2, 0): the ball about the box centre, not
+        // about the origin (radius 2.3 there)
+        let c = Vec3::new(1.0, 2.0, 0.0);
+        let pts: Vec<Vec3> = (0..80)
+            .map(|k| {
+                let (t, f) = (k as f64 * 2.399963, (1.0 - 2.0 * (k as f64 + 0.5) / 80.0).acos());
+                c + Vec3::new(f.sin() * t.cos(), f.sin() * t.sin(), f.cos()) * 0.1
+            })
+            .collect();
+        let s = Shape::convex(&pts).unwrap();
+        assert!((s.bounding_centre - c).norm() < 0.01, "{:?}", s.bounding_centre);
+        assert!(s.bounding_radius < 0.11, "{}", s.bounding_radius);
+        let ShapeKind::Convex { points } = &s.kind else { panic!("a hull") };
+        assert!(points.iter().all(|p| (p - s.bounding_centre).norm() <= s.bounding_radius));
+        // the primitives' balls are about their origin
+        let b = Shape::cuboid(Vec3::new(0.2, 0.4, 0.4)).unwrap();
+        assert!(b.bounding_centre == Vec3::zeros() && (b.bounding_radius - 0.3).abs() < 1e-15);
     }
 }
