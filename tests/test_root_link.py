@@ -263,3 +263,14 @@ def test_to_urdf_writes_the_root_link_on_base_link(arms):
     base_link = next(l for l in ET.fromstring(text).iter("link") if l.get("name") == "base_link")
     assert float(base_link.find("inertial/mass").get("value")) == 4.0
     assert ET.fromstring(rd.models.puma560().to_urdf()).find("link[@name='base_link']/inertial") is None
+
+
+def test_a_massless_root_link_adds_nothing_to_the_carrying_body():
+    # a root link with a COM but no mass or inertia (a URDF placeholder) is kept by the robot
+    # itself, and welding it leaves the carrying body's inertial exactly as it was
+    arm = rd.models.planar2r().with_root_inertial(0.0, [0.1, 0.2, 0.3])
+    assert arm.root_inertial[1].tolist() == [0.1, 0.2, 0.3]
+    cart = rd.Robot.from_joints([rd.JointSpec("x", "P", axis=(1, 0, 0), mass=3.0, com=(0.1, 0.7, 0.03))])
+    both = cart.attach(arm)
+    assert np.array_equal(both.masses, np.concatenate([cart.masses, arm.masses]))
+    assert np.array_equal(both._link_inertial(0)[1], cart._link_inertial(0)[1])

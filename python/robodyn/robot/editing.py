@@ -223,9 +223,10 @@ class RobotEditingMixin:
         cat = {k: np.concatenate([np.asarray(d1[k]), np.asarray(d2[k])]) for k in
                ("axes", "frame_post", "mass", "com", "inertia", "viscous", "coulomb", "coulomb_asym", "motor_inertia",
                 "gear_ratio", "friction_offset", "vmax", "taumax")}
-        # other's root link (fixed to its base, base frame) now rides on body b1 (its body frame)
+        # other's root link (fixed to its base, base frame) now rides on body b1 (its body frame);
+        # only its mass and inertia weigh (a massless COM would just round b1's COM)
         m2, c2, I2 = _root_of(d2)
-        if _has_root_link(m2, c2, I2):
+        if m2 or np.any(I2):
             R, p = flange[:3, :3], flange[:3, 3]
             cat["mass"][b1], cat["com"][b1], cat["inertia"][b1] = _merge_inertia(
                 float(cat["mass"][b1]), cat["com"][b1], cat["inertia"][b1], m2, R @ c2 + p, R @ I2 @ R.T)

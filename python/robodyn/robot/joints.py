@@ -63,7 +63,7 @@ class JointSpec:
 
 def _has_root_link(m, c, I) -> bool:
     """Whether a root link (mass [kg], COM (3,) [m], inertia (3, 3) [kg m^2]) holds anything: the
-    test for carrying it into a core model, a file or the body that carries the robot."""
+    test for carrying it into a core model or a file (all of it, so that it comes back exactly)."""
     return bool(m) or bool(np.any(c)) or bool(np.any(I))
 
 
