@@ -137,10 +137,7 @@ fn slopes_general(x: &[f64], y: &[f64], n: usize, c0: &EndCondition, c1: &EndCon
         let (m_1, m_k2) = if k >= 2 { (mj(1), mj(k - 2)) } else { (0.0, 0.0) };
         b[0] = end_row(c0, j, dx[0], dx1, d_start, y[n + j] - y[j], mj(0), m_1, true).2;
         // the end row mirrored: the end step first, the chord slopes swapped
-        b[k] = match c1 {
-            EndCondition::NotAKnot => (dx[k - 1] * dx[k - 1] * m_k2 + (2.0 * d_end + dx[k - 1]) * dxm * mj(k - 1)) / d_end,
-            _ => end_row(c1, j, dx[k - 1], dxm, d_end, y[k * n + j] - y[(k - 1) * n + j], 0.0, 0.0, false).2,
-        };
+        b[k] = end_row(c1, j, dx[k - 1], dxm, d_end, y[k * n + j] - y[(k - 1) * n + j], mj(k - 1), m_k2, false).2;
         lu.solve(&mut b);
         (0..np).for_each(|i| s[i * n + j] = b[i]);
     }

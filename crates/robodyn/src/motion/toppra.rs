@@ -565,7 +565,6 @@ pub(super) struct CheckWork {
     qd: Vec<f64>,
     qdd: Vec<f64>,
     tau: Vec<f64>,
-    sd: Vec<f64>,
     vals: Vec<f64>,
 }
 
@@ -574,12 +573,12 @@ impl CheckWork {
     pub(super) fn new(n: usize, lim: &Limits, m: usize) -> CheckWork {
         let rows = CHECK_CHUNK * (m + 2);
         let z = |w: usize| vec![0.0; rows * w];
-        CheckWork { m, q: z(n), dq: z(n), ddq: z(n), qd: z(n), qdd: z(n), tau: z(n), sd: z(1), vals: z(check_width(n, lim)) }
+        CheckWork { m, q: z(n), dq: z(n), ddq: z(n), qd: z(n), qdd: z(n), tau: z(n), vals: z(check_width(n, lim)) }
     }
 }
 
 /// the m + 2 samples of interval i (grid[i]..grid[i+1], x = x0 at its start, s_ddot = u) into
-/// rows r0.. of `wk`: the path, qd, qdd, s_dot and every limit's relative excess but the torque's
+/// rows r0.. of `wk`: the path, qd, qdd and every limit's relative excess but the torque's
 #[allow(clippy::too_many_arguments)]
 fn sample_interval(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>, grid: &[f64], i: usize, x0: f64, u: f64, r0: usize, wk: &mut CheckWork) {
     let n = path.n;
@@ -592,7 +591,6 @@ fn sample_interval(path: &CubicPath, lim: &Limits, mut robot: Option<&mut Robot>
         let ds = h * theta;
         let x = (x0 + 2.0 * u * ds).max(0.0);
         let sd = x.sqrt();
-        wk.sd[r] = sd;
         let rn = r * n..(r + 1) * n;
         let (q, dq, ddq) = (&mut wk.q[rn.clone()], &mut wk.dq[rn.clone()], &mut wk.ddq[rn.clone()]);
         path.eval(s0 + ds, q, dq, ddq);
