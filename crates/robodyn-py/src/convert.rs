@@ -290,7 +290,7 @@ fn show_shape(rows: Option<usize>, len: usize) -> String {
 /// "q4 is inf in row 1 (q[1, 3])" for a batch; `label` false: "f_tool[1, 3] is inf"
 fn check_rows_finite(what: &str, data: &[f64], len: usize, batched: bool, label: bool) -> PyResult<()> {
     // a branch-free (vectorised) scan first; the position only when something is wrong
-    if data.iter().fold(true, |ok, v| ok & v.is_finite()) {
+    if all_finite(data) {
         return Ok(());
     }
     let i = data.iter().position(|v| !v.is_finite()).unwrap_or(0);
@@ -877,7 +877,7 @@ where
             return Ok(());
         }
         // a branch-free (vectorised) scan
-        if !qc.iter().fold(true, |ok, v| ok & v.is_finite()) {
+        if !all_finite(qc) {
             return Err((r0, ()));
         }
         slow(model, qc, o);
