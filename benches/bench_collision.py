@@ -75,7 +75,7 @@ def bench(name, robot, setup, qs, free, repeat, batch):
     # the same call with no pairs: what the binding, forward kinematics and the poses cost
     bare = robot.collision._core.with_obstacles(robot, rd_core.CollisionModel())
     bare.set_pairs([])
-    t_bare = per_call(lambda q: rd.collision.DistanceResult._from_raw(bare.distances(robot, q), []), qs, repeat)
+    t_bare = per_call(lambda q: rd.collision.DistanceResult(bare.distances(robot, q), []), qs, repeat)
     print(f"\n{name}: {len(geom.geometryObjects)} objects, {P} pairs")
     req = gdata.distanceRequests[0]
     print(f"  coal: GJK tolerance {req.gjk_tolerance:g}, {req.gjk_variant}, initial guess {req.gjk_initial_guess}"

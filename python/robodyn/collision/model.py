@@ -40,10 +40,6 @@ class DistanceResult:
         self.raw = raw
         self.pairs = pairs
 
-    @classmethod
-    def _from_raw(cls, raw: np.ndarray, pairs):
-        return cls(raw, pairs)
-
     @property
     def distance(self) -> np.ndarray:
         return self.raw[..., 0]
@@ -342,7 +338,7 @@ class RobotCollisionMixin:
         ([('link2_0', 'post')], 0.3, [2.1, 0.0, 0.0], [1.0, 0.0, 0.0])
         """
         core, pairs = self.collision._with(scene)
-        return DistanceResult._from_raw(core.distances(self, q), pairs)
+        return DistanceResult(core.distances(self, q), pairs)
 
     def min_distance(self, q, scene: Scene | None = None):
         """the smallest signed distance over all pairs [m] (a float; (N,) for a batch); inf without pairs

@@ -322,13 +322,7 @@ mod tests {
         // Panda's own pairs 1.04 of 27 per configuration went to GJK without them, 0.06 with),
         // and every certified answer is GJK's distance to 1e-12 m (a deterministic sequence)
         use crate::collision::closed_form::swept_balls;
-        let mut x = 0x2545F4914F6CDD1Du64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = crate::collision::uniform_sequence(0x2545F4914F6CDD1D);
         let (mut tried, mut certified) = (0, 0);
         while tried < 10000 {
             let (ra, ha, rb, hb) = (0.015 + 0.075 * next(), 0.015 + 0.125 * next(), 0.015 + 0.075 * next(), 0.015 + 0.125 * next());

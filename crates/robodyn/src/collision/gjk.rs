@@ -520,7 +520,7 @@ mod tests {
         // flat faces and rims: GJK ends on its duality gap, or within 1e-9 m of it where a step
         // towards a far vertex of a flat face is below rounding (4e-10 m the largest seen; before
         // the restart, a stall left up to 1.7e-5 m here)
-        let mut rnd = uniform(0x2545_f491_4f6c_dd1d);
+        let mut rnd = crate::collision::uniform_sequence(0x2545_f491_4f6c_dd1d);
         let mut worst = 0.0f64;
         for k in 0..20_000 {
             let mut core = |kind: usize| {
@@ -541,16 +541,6 @@ mod tests {
         assert!(worst <= 1e-9, "largest duality gap at the end {worst:e}");
     }
 
-    /// uniform numbers in [0, 1) from a xorshift generator seeded with `seed`
-    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
-        move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
-
     /// a hull of points on an ellipsoid of half axes `s`
     fn hull(s: [f64; 3], n: usize) -> crate::collision::Shape {
         let pts: Vec<Vec3> = (0..n)
@@ -566,7 +556,7 @@ mod tests {
     fn signed_is_gjk_then_epa_at_both_levels() {
         // hull and box pairs at random poses, apart and overlapping: `gjk_signed` (one run, both
         // kernels: plain and fused) against `gjk_distance` and `epa_penetration` run apart
-        let mut rnd = uniform(0x9e37_79b9_7f4a_7c15);
+        let mut rnd = crate::collision::uniform_sequence(0x9e37_79b9_7f4a_7c15);
         let (h1, h2) = (hull([0.12, 0.08, 0.2], 150), hull([0.05, 0.1, 0.07], 100));
         let bx = Core::Box { half: Vec3::new(0.01, 0.02, 0.03) };
         let (mut apart, mut deep) = (0, 0);

@@ -28,3 +28,15 @@ pub use distance::{compute_distances, in_collision, pair_distance, PairDistance,
 pub use geometry::{GeometryModel, GeometryObject, PairDrop};
 pub use jacobian::distance_jacobian;
 pub use shape::Shape;
+
+/// uniform numbers in [0, 1) from a xorshift generator started at `seed` (the collision tests'
+/// random shapes and poses: a fixed sequence, so their counts are exact)
+#[cfg(test)]
+pub(crate) fn uniform_sequence(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
